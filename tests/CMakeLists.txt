@@ -1,0 +1,22 @@
+# doctest suite. One executable per folder; every TEST_CASE is registered with CTest.
+include(doctest)
+
+add_library(holdfast_doctest_main OBJECT support/doctest_main.cpp)
+target_link_libraries(holdfast_doctest_main PUBLIC doctest::doctest)
+
+# holdfast_add_test(<name> SOURCES <files…> LIBS <targets…>)
+function(holdfast_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:holdfast_doctest_main>)
+  target_link_libraries(${name} PRIVATE doctest::doctest holdfast::warnings ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  target_compile_definitions(${name} PRIVATE
+    HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  doctest_discover_tests(${name})
+endfunction()
+
+foreach(dir models generator runtime generated examples)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
