@@ -66,7 +66,8 @@ Eigen::Matrix<double, 6, Nu> AllocationFromThrusters(const std::array<Thruster, 
     const Eigen::Vector3d r(thrusters[i].position[0], thrusters[i].position[1], thrusters[i].position[2]);
     const Eigen::Vector3d d(thrusters[i].direction[0], thrusters[i].direction[1], thrusters[i].direction[2]);
     T.col(i).template head<3>() = d;
-    T.col(i).template tail<3>() = r.cross(d);
+    T.col(i).template tail<3>() = Eigen::Vector3d(r(1) * d(2) - r(2) * d(1), r(2) * d(0) - r(0) * d(2),
+                                                  r(0) * d(1) - r(1) * d(0));  // r × d
   }
   return T;
 }
