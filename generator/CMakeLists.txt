@@ -1,1 +1,27 @@
-# filled in by later parts
+# Host code generator: spec → trim → AD linearisation → ZOH → DARE → condensing → emission.
+# NLopt, fmt and toml++ are used only in src/, never in the public headers' API.
+add_library(holdfast_generator STATIC
+  src/condense.cpp
+  src/discretize.cpp
+  src/emit.cpp
+  src/generate.cpp
+  src/model_adapter.cpp
+  src/riccati.cpp
+  src/sha256.cpp
+  src/spec.cpp
+  src/trim.cpp
+  src/write.cpp)
+add_library(holdfast::generator ALIAS holdfast_generator)
+target_include_directories(holdfast_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(TARGET NLopt::nlopt_cxx)
+  set(holdfast_nlopt NLopt::nlopt_cxx)
+else()
+  set(holdfast_nlopt NLopt::nlopt)
+endif()
+target_link_libraries(holdfast_generator
+  PUBLIC holdfast::models holdfast::runtime Eigen3::Eigen
+  PRIVATE holdfast::warnings fmt::fmt ${holdfast_nlopt} tomlplusplus::tomlplusplus)
+target_compile_features(holdfast_generator PUBLIC cxx_std_17)
+
+add_executable(holdfast-generate src/main.cpp)
+target_link_libraries(holdfast-generate PRIVATE holdfast::generator holdfast::warnings fmt::fmt CLI11::CLI11)

@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// The controller spec: what a user writes in a TOML file (docs/spec.md) to generate one MPC
+/// controller. ParseSpec() validates everything at the boundary and throws
+/// std::invalid_argument naming the file, the field, the bad value and the fix.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace holdfast::gen {
+
+/// How the terminal state x[k+N] is weighted.
+enum class TerminalWeight {
+  kStageWeight,  ///< Qt = Q ("Q", the thesis choice)
+  kDare,         ///< Qt = P of the discrete algebraic Riccati equation (infinite-horizon LQR cost)
+  kMatrix,       ///< Qt given in the spec
+};
+
+/// Scalar type of the emitted controller.
+enum class ScalarType { kDouble, kFloat };
+
+/// A validated controller spec. Dimensions follow the model named in `model_name`.
+struct ControllerSpec {
+  std::string source_path;       ///< the spec file, as given (used in messages only)
+  std::string source_text;       ///< the spec file's bytes (hashed into the emitted banner)
+
+  std::string name;              ///< controller name: folder generated/<name>, namespace suffix
+  std::string cpp_namespace;     ///< full C++ namespace of the emitted code
+  ScalarType scalar = ScalarType::kDouble;
+
+  std::string model_name;        ///< a name known to models/registry.hpp
+
+  Eigen::VectorXd operating_state;   ///< x_p, linearisation state [model state units]
+  double sample_time = 0.0;          ///< Ts [s]
+  int horizon = 0;                   ///< N, prediction steps
+
+  Eigen::MatrixXd state_weight;      ///< Q (nx × nx), symmetric positive semidefinite
+  Eigen::MatrixXd input_weight;      ///< R (nu × nu), symmetric positive definite
+  TerminalWeight terminal = TerminalWeight::kStageWeight;
+  Eigen::MatrixXd terminal_weight;   ///< Qt when terminal == kMatrix
+
+  Eigen::VectorXd input_lower;       ///< absolute actuator bounds [input units]
+  Eigen::VectorXd input_upper;
+  std::vector<int> disabled_inputs;  ///< inputs fixed at 0 (failed or unused actuators)
+
+  std::vector<int> previewed_channels;  ///< disturbance channels the controller is told about
+
+  int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase
+  int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase
+  double tolerance = 0.0;            ///< solver termination: bound on |U − U*|₂ [input units]
+};
+
+/// Reads and validates the spec at `path`. Throws std::invalid_argument on any error.
+ControllerSpec ParseSpecFile(const std::string& path);
+
+/// Validates spec text (as if read from `path`). Throws std::invalid_argument on any error.
+ControllerSpec ParseSpecText(const std::string& text, const std::string& path);
+
+}  // namespace holdfast::gen

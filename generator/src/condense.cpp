@@ -1,0 +1,83 @@
+#include "holdfast/gen/condense.hpp"
+
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+namespace holdfast::gen {
+
+Eigen::VectorXd CondensedQp::LinearTerm(const Eigen::VectorXd& state_deviation, const Eigen::VectorXd& reference_deviation,
+                                        const Eigen::VectorXd& preview_sequence) const {
+  return state_map * state_deviation + reference_map * reference_deviation + preview_map * preview_sequence + constant_term;
+}
+
+CondensedQp Condense(const DiscreteModel& model, const std::vector<int>& previewed, const Eigen::MatrixXd& state_weight,
+                     const Eigen::MatrixXd& input_weight, const Eigen::MatrixXd& terminal_weight, int horizon) {
+  if (horizon <= 0) {
+    throw std::invalid_argument(fmt::format("Condense(): horizon must be positive, got {}. Fix: set [horizon].steps", horizon));
+  }
+  const int nx = static_cast<int>(model.state.rows());
+  const int nu = static_cast<int>(model.input.cols());
+  const int np = static_cast<int>(previewed.size());
+  const int N = horizon;
+  Eigen::MatrixXd Wp(nx, np);
+  for (int c = 0; c < np; ++c) Wp.col(c) = model.disturbance.col(previewed[static_cast<size_t>(c)]);
+
+  CondensedQp qp;
+  qp.horizon = N;
+  qp.num_states = nx;
+  qp.num_inputs = nu;
+  qp.num_previewed = np;
+  qp.prediction_state = Eigen::MatrixXd::Zero(N * nx, nx);
+  qp.prediction_input = Eigen::MatrixXd::Zero(N * nx, N * nu);
+  qp.prediction_disturbance = Eigen::MatrixXd::Zero(N * nx, N * np);
+  qp.prediction_affine = Eigen::VectorXd::Zero(N * nx);
+
+  // powers[j] = A^j, j = 0…N.
+  std::vector<Eigen::MatrixXd> powers{Eigen::MatrixXd::Identity(nx, nx)};
+  for (int j = 1; j <= N; ++j) powers.push_back(model.state * powers.back());
+  for (int j = 1; j <= N; ++j) {
+    const int row = (j - 1) * nx;
+    qp.prediction_state.block(row, 0, nx, nx) = powers[static_cast<size_t>(j)];
+    Eigen::VectorXd drift = Eigen::VectorXd::Zero(nx);
+    for (int i = 0; i < j; ++i) {
+      const Eigen::MatrixXd& Ak = powers[static_cast<size_t>(j - 1 - i)];
+      qp.prediction_input.block(row, i * nu, nx, nu) = Ak * model.input;
+      if (np > 0) qp.prediction_disturbance.block(row, i * np, nx, np) = Ak * Wp;
+      drift += Ak * model.affine;
+    }
+    qp.prediction_affine.segment(row, nx) = drift;
+  }
+
+  Eigen::MatrixXd Qbar = Eigen::MatrixXd::Zero(N * nx, N * nx);
+  Eigen::MatrixXd Rbar = Eigen::MatrixXd::Zero(N * nu, N * nu);
+  for (int j = 0; j < N; ++j) {
+    Qbar.block(j * nx, j * nx, nx, nx) = (j == N - 1) ? terminal_weight : state_weight;
+    Rbar.block(j * nu, j * nu, nu, nu) = input_weight;
+  }
+  const Eigen::MatrixXd GtQ = qp.prediction_input.transpose() * Qbar;
+  qp.hessian = GtQ * qp.prediction_input + Rbar;
+  qp.hessian = 0.5 * (qp.hessian + qp.hessian.transpose()).eval();
+  qp.state_map = GtQ * qp.prediction_state;
+  qp.reference_map = Eigen::MatrixXd::Zero(N * nu, nx);
+  for (int j = 0; j < N; ++j) qp.reference_map -= GtQ.middleCols(j * nx, nx);
+  qp.preview_map = GtQ * qp.prediction_disturbance;
+  qp.constant_term = GtQ * qp.prediction_affine;
+
+  const Eigen::LLT<Eigen::MatrixXd> llt(qp.hessian);
+  if (llt.info() != Eigen::Success) {
+    throw std::invalid_argument("Condense(): the condensed Hessian is not positive definite. Fix: give every input a "
+                                "positive weight in [weights].input");
+  }
+  qp.hessian_inverse = llt.solve(Eigen::MatrixXd::Identity(N * nu, N * nu));
+  qp.hessian_inverse = 0.5 * (qp.hessian_inverse + qp.hessian_inverse.transpose()).eval();
+  const Eigen::VectorXd eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(qp.hessian, Eigen::EigenvaluesOnly).eigenvalues();
+  qp.eigenvalue_min = eigenvalues.minCoeff();
+  qp.eigenvalue_max = eigenvalues.maxCoeff();
+  return qp;
+}
+
+}  // namespace holdfast::gen

@@ -1,0 +1,79 @@
+#include "holdfast/gen/generate.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "holdfast/gen/sha256.hpp"
+
+namespace holdfast::gen {
+namespace {
+
+/// Appends the exact bit patterns of a matrix (a model fingerprint for the digest).
+void AppendBits(std::string& out, const Eigen::MatrixXd& m) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      char bytes[sizeof(double)];
+      const double value = m(i, j);
+      std::memcpy(bytes, &value, sizeof value);
+      out.append(bytes, sizeof bytes);
+    }
+  }
+}
+
+}  // namespace
+
+GeneratedController Generate(const ControllerSpec& spec) {
+  GeneratedController g;
+  g.spec = spec;
+  g.model = FindModel(spec.model_name);
+  const int nu = g.model.num_inputs;
+
+  g.input_lower = spec.input_lower;
+  g.input_upper = spec.input_upper;
+  for (int i : spec.disabled_inputs) g.input_lower(i) = g.input_upper(i) = 0.0;
+
+  {
+    const Eigen::VectorXd f0 = g.model.derivative(spec.operating_state, Eigen::VectorXd::Zero(nu),
+                                                  Eigen::VectorXd::Zero(g.model.num_disturbances));
+    if (!f0.allFinite()) {
+      throw std::invalid_argument(fmt::format("Generate(): model {} is not finite at the operating point of {}. Fix: move "
+                                              "[operating_point].state away from the model's singularities",
+                                              g.model.name, spec.source_path));
+    }
+  }
+  g.trim = FindTrim(g.model, spec.operating_state, g.input_lower, g.input_upper);
+  g.continuous = g.model.linearize(spec.operating_state, g.trim.input, Eigen::VectorXd::Zero(g.model.num_disturbances));
+  g.discrete = DiscretizeZeroOrderHold(g.continuous, spec.sample_time);
+  for (int i : spec.disabled_inputs) g.discrete.input.col(i).setZero();
+
+  switch (spec.terminal) {
+    case TerminalWeight::kStageWeight:
+      g.terminal_weight = spec.state_weight;
+      break;
+    case TerminalWeight::kMatrix:
+      g.terminal_weight = spec.terminal_weight;
+      break;
+    case TerminalWeight::kDare:
+      try {
+        g.riccati = SolveDiscreteRiccati(g.discrete.state, g.discrete.input, spec.state_weight, spec.input_weight);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(fmt::format("{}: [weights].terminal = \"dare\": {}", spec.source_path, e.what()));
+      }
+      g.terminal_weight = g.riccati->cost;
+      break;
+  }
+  g.qp = Condense(g.discrete, spec.previewed_channels, spec.state_weight, spec.input_weight, g.terminal_weight, spec.horizon);
+
+  std::string digest_input = fmt::format("holdfast-generate {}\nmodel {}\nspec {} bytes\n", kGeneratorVersion,
+                                         g.model.name, spec.source_text.size());
+  digest_input += spec.source_text;
+  AppendBits(digest_input, g.continuous.state);
+  AppendBits(digest_input, g.continuous.input);
+  AppendBits(digest_input, g.continuous.disturbance);
+  g.digest = Sha256Hex(digest_input);
+  return g;
+}
+
+}  // namespace holdfast::gen

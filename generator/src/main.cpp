@@ -1,0 +1,50 @@
+// holdfast-generate: controller spec (TOML) → fixed-size, allocation-free C++ controller sources.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "holdfast/gen/emit.hpp"
+#include "holdfast/gen/generate.hpp"
+#include "holdfast/gen/spec.hpp"
+#include "holdfast/gen/write.hpp"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  CLI::App app{"holdfast-generate: generates an embedded C++ MPC controller from a spec file (docs/spec.md)."};
+  std::string spec_path, out_folder;
+  bool quiet = false;
+  app.add_option("--spec", spec_path, "controller spec, TOML (e.g. specs/koch2017.toml)")->required();
+  app.add_option("--out", out_folder, "output folder, replaced atomically (e.g. generated/koch2017)")->required();
+  app.add_flag("--quiet,-q", quiet, "print nothing on success");
+  app.set_version_flag("--version", holdfast::gen::kGeneratorVersion);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const auto spec = holdfast::gen::ParseSpecFile(spec_path);
+  const auto controller = holdfast::gen::Generate(spec);
+  const auto files = holdfast::gen::EmitController(controller);
+  holdfast::gen::WriteFilesAtomically(out_folder, files);
+  if (!quiet) {
+    const auto& qp = controller.qp;
+    fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g})\n", spec_path, out_folder,
+               qp.horizon * qp.num_inputs, controller.trim.residual, qp.eigenvalue_max / qp.eigenvalue_min);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "holdfast-generate: error: {}\n", e.what());
+    return 1;
+  }
+}

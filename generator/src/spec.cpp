@@ -1,0 +1,399 @@
+#include "holdfast/gen/spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+#include "holdfast/gen/limits.hpp"
+#include "holdfast/gen/model_adapter.hpp"
+#include "holdfast/models/registry.hpp"
+
+namespace holdfast::gen {
+namespace {
+
+/// Error about one field: "<file>: [table].key: problem. Fix: fix"
+[[noreturn]] void Fail(const std::string& path, std::string_view field, const std::string& problem,
+                       const std::string& fix) {
+  throw std::invalid_argument(fmt::format("{}: {}: {}. Fix: {}", path, field, problem, fix));
+}
+
+std::string Describe(const toml::node& node) {
+  std::ostringstream out;
+  if (node.is_table()) return "a table";
+  out << toml::toml_formatter(node);
+  std::string text = out.str();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+std::string Names(const std::vector<Signal>& signals) {
+  std::vector<std::string> names;
+  for (const auto& s : signals) names.push_back(s.name);
+  return fmt::format("{}", fmt::join(names, " "));
+}
+
+class SpecReader {
+ public:
+  SpecReader(const toml::table& root, std::string path) : root_(root), path_(std::move(path)) {}
+
+  const std::string& path() const { return path_; }
+
+  /// Rejects keys of the root (or of `table_name`) that are not in `allowed`.
+  void RejectUnknownKeys(const toml::table& table, const std::string& table_name,
+                         std::initializer_list<std::string_view> allowed) const {
+    for (const auto& [key, node] : table) {
+      if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end()) {
+        std::vector<std::string_view> names(allowed.begin(), allowed.end());
+        Fail(path_, table_name.empty() ? fmt::format("[{}]", key.str()) : fmt::format("[{}].{}", table_name, key.str()),
+             fmt::format("unknown {} (line {})", table_name.empty() ? "table" : "key", node.source().begin.line),
+             fmt::format("remove it or use one of: {}", fmt::join(names, ", ")));
+      }
+    }
+  }
+
+  const toml::table* Table(const std::string& name, bool required) const {
+    const toml::node* node = root_.get(name);
+    if (node == nullptr) {
+      if (required) Fail(path_, fmt::format("[{}]", name), "missing table", fmt::format("add a [{}] table (docs/spec.md)", name));
+      return nullptr;
+    }
+    if (!node->is_table()) Fail(path_, fmt::format("[{}]", name), fmt::format("expected a table, got {}", Describe(*node)),
+                                fmt::format("write it as a [{}] section", name));
+    return node->as_table();
+  }
+
+  static std::string Field(const std::string& table, const std::string& key) { return fmt::format("[{}].{}", table, key); }
+
+  std::string String(const toml::table* table, const std::string& table_name, const std::string& key,
+                     const std::string* fallback) const {
+    const toml::node* node = table ? table->get(key) : nullptr;
+    if (node == nullptr) {
+      if (fallback) return *fallback;
+      Fail(path_, Field(table_name, key), "missing field", fmt::format("add {} = \"…\" to [{}]", key, table_name));
+    }
+    if (!node->is_string()) Fail(path_, Field(table_name, key), fmt::format("expected a string, got {}", Describe(*node)),
+                                 "quote the value");
+    return std::string(*node->value<std::string_view>());
+  }
+
+  double Number(const toml::node& node, const std::string& field, const std::string& fix) const {
+    if (!node.is_number()) Fail(path_, field, fmt::format("expected a number, got {}", Describe(node)), fix);
+    const double value = *node.value<double>();
+    if (!std::isfinite(value)) Fail(path_, field, fmt::format("expected a finite number, got {}", value), fix);
+    return value;
+  }
+
+  double Number(const toml::table* table, const std::string& table_name, const std::string& key,
+                const double* fallback, const std::string& fix) const {
+    const toml::node* node = table ? table->get(key) : nullptr;
+    if (node == nullptr) {
+      if (fallback) return *fallback;
+      Fail(path_, Field(table_name, key), "missing field", fix);
+    }
+    return Number(*node, Field(table_name, key), fix);
+  }
+
+  long Integer(const toml::table* table, const std::string& table_name, const std::string& key, const long* fallback,
+               const std::string& fix) const {
+    const toml::node* node = table ? table->get(key) : nullptr;
+    if (node == nullptr) {
+      if (fallback) return *fallback;
+      Fail(path_, Field(table_name, key), "missing field", fix);
+    }
+    if (!node->is_integer()) Fail(path_, Field(table_name, key), fmt::format("expected an integer, got {}", Describe(*node)), fix);
+    return static_cast<long>(*node->value<int64_t>());
+  }
+
+  /// A vector over named signals: a number (all entries), an array of `size` numbers, or a
+  /// table keyed by signal names (missing names take `missing`).
+  Eigen::VectorXd SignalVector(const toml::node& node, const std::string& field, const std::vector<Signal>& signals,
+                               bool allow_scalar, double missing, const std::string& what) const {
+    const int n = static_cast<int>(signals.size());
+    Eigen::VectorXd v = Eigen::VectorXd::Constant(n, missing);
+    if (node.is_number() && allow_scalar) {
+      v.setConstant(Number(node, field, ""));
+      return v;
+    }
+    if (const toml::array* array = node.as_array()) {
+      if (static_cast<int>(array->size()) != n) {
+        Fail(path_, field, fmt::format("expected {} numbers, one per {} ({}), got {}", n, what, Names(signals), array->size()),
+             fmt::format("give exactly {} values, or a table keyed by {} name", n, what));
+      }
+      for (int i = 0; i < n; ++i) v(i) = Number(*array->get(static_cast<size_t>(i)), fmt::format("{}[{}]", field, i),
+                                                 "use a finite number");
+      return v;
+    }
+    if (const toml::table* table = node.as_table()) {
+      for (const auto& [key, value] : *table) {
+        const auto it = std::find_if(signals.begin(), signals.end(), [&](const Signal& s) { return s.name == key.str(); });
+        if (it == signals.end()) {
+          Fail(path_, fmt::format("{}.{}", field, key.str()), fmt::format("unknown {} name", what),
+               fmt::format("use one of: {}", Names(signals)));
+        }
+        v(static_cast<int>(it - signals.begin())) = Number(value, fmt::format("{}.{}", field, key.str()), "use a finite number");
+      }
+      return v;
+    }
+    Fail(path_, field, fmt::format("expected {}an array of {} numbers or a table keyed by {} name, got {}",
+                                   allow_scalar ? "a number, " : "", n, what, Describe(node)),
+         "see docs/spec.md");
+  }
+
+  /// A square weight: a number (scaled identity, if allowed), a diagonal (array or table), or
+  /// a full matrix (array of `n` arrays of `n` numbers).
+  Eigen::MatrixXd Weight(const toml::node& node, const std::string& field, const std::vector<Signal>& signals,
+                         bool allow_scalar, const std::string& what) const {
+    const int n = static_cast<int>(signals.size());
+    if (const toml::array* array = node.as_array(); array && !array->empty() && array->get(0)->is_array()) {
+      if (static_cast<int>(array->size()) != n) {
+        Fail(path_, field, fmt::format("a full weight matrix needs {} rows, got {}", n, array->size()),
+             fmt::format("give {} rows of {} numbers, or a diagonal", n, n));
+      }
+      Eigen::MatrixXd m(n, n);
+      for (int i = 0; i < n; ++i) {
+        const toml::array* row = array->get(static_cast<size_t>(i))->as_array();
+        if (row == nullptr || static_cast<int>(row->size()) != n) {
+          Fail(path_, fmt::format("{}[{}]", field, i), fmt::format("expected a row of {} numbers", n),
+               fmt::format("give {} rows of {} numbers", n, n));
+        }
+        for (int j = 0; j < n; ++j) m(i, j) = Number(*row->get(static_cast<size_t>(j)), fmt::format("{}[{}][{}]", field, i, j),
+                                                     "use a finite number");
+      }
+      return m;
+    }
+    return SignalVector(node, field, signals, allow_scalar, 0.0, what).asDiagonal();
+  }
+
+  std::vector<int> SignalList(const toml::node& node, const std::string& field, const std::vector<Signal>& signals,
+                              const std::string& what) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) Fail(path_, field, fmt::format("expected an array of {} names, got {}", what, Describe(node)),
+                               fmt::format("write e.g. {} = [\"{}\"]", field, signals.front().name));
+    std::vector<int> indices;
+    for (size_t i = 0; i < array->size(); ++i) {
+      const toml::node& item = *array->get(i);
+      if (!item.is_string()) Fail(path_, fmt::format("{}[{}]", field, i), fmt::format("expected a {} name, got {}", what, Describe(item)),
+                                  fmt::format("use one of: {}", Names(signals)));
+      const std::string_view name = *item.value<std::string_view>();
+      const auto it = std::find_if(signals.begin(), signals.end(), [&](const Signal& s) { return s.name == name; });
+      if (it == signals.end()) Fail(path_, fmt::format("{}[{}]", field, i), fmt::format("unknown {} \"{}\"", what, name),
+                                    fmt::format("use one of: {}", Names(signals)));
+      const int index = static_cast<int>(it - signals.begin());
+      if (std::find(indices.begin(), indices.end(), index) != indices.end()) {
+        Fail(path_, fmt::format("{}[{}]", field, i), fmt::format("\"{}\" is listed twice", name), "list each name once");
+      }
+      indices.push_back(index);
+    }
+    std::sort(indices.begin(), indices.end());
+    return indices;
+  }
+
+ private:
+  const toml::table& root_;
+  std::string path_;
+};
+
+bool IsIdentifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+bool IsNamespace(const std::string& s) {
+  size_t start = 0;
+  while (true) {
+    const size_t end = s.find("::", start);
+    if (!IsIdentifier(s.substr(start, end - start))) return false;
+    if (end == std::string::npos) return true;
+    start = end + 2;
+  }
+}
+
+void CheckSymmetricSemidefinite(const std::string& path, const std::string& field, const Eigen::MatrixXd& m,
+                                bool strictly, const std::string& fix) {
+  const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+    Fail(path, field, "the matrix is not symmetric", "make entry (i, j) equal to entry (j, i)");
+  }
+  for (int i = 0; i < m.rows(); ++i) {
+    if (m(i, i) < 0.0) Fail(path, field, fmt::format("diagonal entry {} is negative ({})", i, m(i, i)),
+                            "weights must be non-negative");
+  }
+  const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (strictly ? !(lambda_min > 0.0) : lambda_min < -1e-12 * scale) {
+    Fail(path, field,
+         fmt::format("the matrix is not positive {}definite (smallest eigenvalue {})", strictly ? "" : "semi-", lambda_min), fix);
+  }
+}
+
+}  // namespace
+
+ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}:{}:{}: TOML syntax error: {}. Fix: correct the file (duplicate keys and "
+                                            "tables are not allowed)",
+                                            path, e.source().begin.line, e.source().begin.column, e.description()));
+  }
+  SpecReader r(root, path);
+  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "solver"});
+
+  ControllerSpec spec;
+  spec.source_path = path;
+  spec.source_text = text;
+
+  // [controller]
+  const toml::table* controller = r.Table("controller", true);
+  r.RejectUnknownKeys(*controller, "controller", {"name", "namespace", "scalar"});
+  spec.name = r.String(controller, "controller", "name", nullptr);
+  if (!IsIdentifier(spec.name)) Fail(path, "[controller].name", fmt::format("\"{}\" is not a C++ identifier", spec.name),
+                                     "use letters, digits and underscores, starting with a letter");
+  const std::string default_namespace = "holdfast::generated::" + spec.name;
+  spec.cpp_namespace = r.String(controller, "controller", "namespace", &default_namespace);
+  if (!IsNamespace(spec.cpp_namespace)) Fail(path, "[controller].namespace", fmt::format("\"{}\" is not a C++ namespace", spec.cpp_namespace),
+                                             "use identifiers joined by ::");
+  const std::string default_scalar = "double";
+  const std::string scalar = r.String(controller, "controller", "scalar", &default_scalar);
+  if (scalar == "double") {
+    spec.scalar = ScalarType::kDouble;
+  } else if (scalar == "float") {
+    spec.scalar = ScalarType::kFloat;
+  } else {
+    Fail(path, "[controller].scalar", fmt::format("\"{}\" is not a scalar type", scalar), "use \"double\" or \"float\"");
+  }
+
+  // [model]
+  const toml::table* model_table = r.Table("model", true);
+  r.RejectUnknownKeys(*model_table, "model", {"name"});
+  spec.model_name = r.String(model_table, "model", "name", nullptr);
+  ModelAdapter model;
+  try {
+    model = FindModel(spec.model_name);
+  } catch (const std::invalid_argument&) {
+    Fail(path, "[model].name", fmt::format("unknown model \"{}\"", spec.model_name),
+         fmt::format("use one of the registered models ({})", models::kModelNames));
+  }
+  const int nx = model.num_states, nu = model.num_inputs;
+
+  // [operating_point]
+  spec.operating_state = Eigen::VectorXd::Zero(nx);
+  if (const toml::table* op = r.Table("operating_point", false)) {
+    r.RejectUnknownKeys(*op, "operating_point", {"state"});
+    if (const toml::node* state = op->get("state")) {
+      spec.operating_state = r.SignalVector(*state, "[operating_point].state", model.states, false, 0.0, "state");
+    }
+  }
+
+  // [horizon]
+  const toml::table* horizon = r.Table("horizon", true);
+  r.RejectUnknownKeys(*horizon, "horizon", {"sample_time", "steps"});
+  spec.sample_time = r.Number(horizon, "horizon", "sample_time", nullptr, "set the sample time Ts in seconds, e.g. sample_time = 0.2");
+  if (!(spec.sample_time > 0.0)) Fail(path, "[horizon].sample_time", fmt::format("must be positive, got {}", spec.sample_time),
+                                      "set the sample time Ts in seconds, e.g. 0.2");
+  const long steps = r.Integer(horizon, "horizon", "steps", nullptr, "set the prediction horizon N, e.g. steps = 10");
+  if (steps <= 0) Fail(path, "[horizon].steps", fmt::format("must be positive, got {}", steps), "set the prediction horizon N >= 1, e.g. 10");
+  if (steps * nu > kMaxDecisionVariables) {
+    Fail(path, "[horizon].steps",
+         fmt::format("N = {} gives {} decision variables ({} inputs each step), more than the limit of {} "
+                     "(the emitted Hessian and its inverse would take {} KiB each)",
+                     steps, steps * nu, nu, kMaxDecisionVariables, steps * nu * steps * nu * 8 / 1024),
+         fmt::format("shorten the horizon to at most {} steps or lengthen the sample time", kMaxDecisionVariables / nu));
+  }
+  spec.horizon = static_cast<int>(steps);
+
+  // [weights]
+  const toml::table* weights = r.Table("weights", true);
+  r.RejectUnknownKeys(*weights, "weights", {"state", "input", "terminal"});
+  const toml::node* q_node = weights->get("state");
+  if (q_node == nullptr) Fail(path, "[weights].state", "missing field", fmt::format("give the state weight Q: {} numbers ({})", nx, Names(model.states)));
+  spec.state_weight = r.Weight(*q_node, "[weights].state", model.states, false, "state");
+  CheckSymmetricSemidefinite(path, "[weights].state", spec.state_weight, false, "Q must be positive semidefinite");
+  const toml::node* r_node = weights->get("input");
+  if (r_node == nullptr) Fail(path, "[weights].input", "missing field", "give the input weight R, e.g. input = 5e-7");
+  spec.input_weight = r.Weight(*r_node, "[weights].input", model.inputs, true, "input");
+  CheckSymmetricSemidefinite(path, "[weights].input", spec.input_weight, true,
+                             "R must be positive definite: every input needs a positive weight");
+  if (const toml::node* t = weights->get("terminal")) {
+    if (t->is_string()) {
+      const std::string_view kind = *t->value<std::string_view>();
+      if (kind == "Q") {
+        spec.terminal = TerminalWeight::kStageWeight;
+      } else if (kind == "dare") {
+        spec.terminal = TerminalWeight::kDare;
+      } else {
+        Fail(path, "[weights].terminal", fmt::format("\"{}\" is not a terminal weight", kind),
+             "use \"Q\", \"dare\" or a matrix (diagonal or full)");
+      }
+    } else {
+      spec.terminal = TerminalWeight::kMatrix;
+      spec.terminal_weight = r.Weight(*t, "[weights].terminal", model.states, false, "state");
+      CheckSymmetricSemidefinite(path, "[weights].terminal", spec.terminal_weight, false, "Qt must be positive semidefinite");
+    }
+  }
+
+  // [inputs]
+  spec.input_lower = model.input_lower;
+  spec.input_upper = model.input_upper;
+  if (const toml::table* inputs = r.Table("inputs", false)) {
+    r.RejectUnknownKeys(*inputs, "inputs", {"lower", "upper", "disabled"});
+    if (const toml::node* n = inputs->get("lower")) spec.input_lower = r.SignalVector(*n, "[inputs].lower", model.inputs, true, 0.0, "input");
+    if (const toml::node* n = inputs->get("upper")) spec.input_upper = r.SignalVector(*n, "[inputs].upper", model.inputs, true, 0.0, "input");
+    if (const toml::node* n = inputs->get("disabled")) spec.disabled_inputs = r.SignalList(*n, "[inputs].disabled", model.inputs, "input");
+  }
+  for (int i = 0; i < nu; ++i) {
+    const std::string& name = model.inputs[static_cast<size_t>(i)].name;
+    if (spec.input_lower(i) > spec.input_upper(i)) {
+      Fail(path, "[inputs]", fmt::format("lower bound {} of {} is above its upper bound {}", spec.input_lower(i), name, spec.input_upper(i)),
+           "swap the bounds or correct them");
+    }
+    if (spec.input_lower(i) < model.input_lower(i) || spec.input_upper(i) > model.input_upper(i)) {
+      Fail(path, "[inputs]", fmt::format("bounds [{}, {}] of {} exceed the actuator limits [{}, {}] of model {}", spec.input_lower(i),
+                                         spec.input_upper(i), name, model.input_lower(i), model.input_upper(i), model.name),
+           "keep the bounds within the actuator limits");
+    }
+  }
+
+  // [preview]
+  if (const toml::table* preview = r.Table("preview", false)) {
+    r.RejectUnknownKeys(*preview, "preview", {"channels"});
+    if (const toml::node* n = preview->get("channels")) spec.previewed_channels = r.SignalList(*n, "[preview].channels", model.disturbances, "disturbance");
+  }
+
+  // [solver]
+  const toml::table* solver = r.Table("solver", false);
+  if (solver) r.RejectUnknownKeys(*solver, "solver", {"max_newton_iterations", "max_gradient_iterations", "tolerance"});
+  const long default_newton = 20, default_gradient = 400;
+  const double default_tolerance = spec.scalar == ScalarType::kDouble ? 1e-6 : 1e-2;
+  const long newton = r.Integer(solver, "solver", "max_newton_iterations", &default_newton, "give a count, e.g. 20");
+  const long gradient = r.Integer(solver, "solver", "max_gradient_iterations", &default_gradient, "give a count, e.g. 400");
+  if (newton < 0 || newton > kMaxSolverIterations) Fail(path, "[solver].max_newton_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, newton), "use e.g. 20");
+  if (gradient < 0 || gradient > kMaxSolverIterations) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 400");
+  spec.max_newton_iterations = static_cast<int>(newton);
+  spec.max_gradient_iterations = static_cast<int>(gradient);
+  spec.tolerance = r.Number(solver, "solver", "tolerance", &default_tolerance, "give a tolerance in input units, e.g. 1e-6");
+  if (!(spec.tolerance > 0.0)) Fail(path, "[solver].tolerance", fmt::format("must be positive, got {}", spec.tolerance), "use e.g. 1e-6");
+  return spec;
+}
+
+ControllerSpec ParseSpecFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument(fmt::format("ParseSpecFile(): cannot read spec file \"{}\". Fix: check the path passed to --spec", path));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSpecText(text.str(), path);
+}
+
+}  // namespace holdfast::gen
