@@ -159,8 +159,8 @@ class Emitter {
     out += "  p.state_map = kStateMap;\n  p.reference_map = kReferenceMap;\n";
     out += fmt::format("  p.preview_map = {};\n", qp.num_previewed > 0 ? "kPreviewMap" : "nullptr");
     out += "  p.constant_term = kConstantTerm;\n";
-    out += fmt::format("  p.eigenvalue_min = {};  // λ_min(H)\n", Number(qp.eigenvalue_min));
-    out += fmt::format("  p.eigenvalue_max = {};  // λ_max(H)\n", Number(qp.eigenvalue_max));
+    out += fmt::format("  p.eigenvalue_min = {};  // λ_min(H) rounded down by 1e-9 relative (a rigorous lower bound)\n", Number(qp.eigenvalue_min * (1.0 - 1e-9)));
+    out += fmt::format("  p.eigenvalue_max = {};  // λ_max(H) rounded up by 1e-9 relative\n", Number(qp.eigenvalue_max * (1.0 + 1e-9)));
     out += fmt::format("  p.max_newton_iterations = {};\n", g_.spec.max_newton_iterations);
     out += fmt::format("  p.max_gradient_iterations = {};\n", g_.spec.max_gradient_iterations);
     out += fmt::format("  p.tolerance = {};  // bound on |U − U*|₂ [input units]\n", Number(g_.spec.tolerance));

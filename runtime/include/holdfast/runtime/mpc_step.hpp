@@ -1,0 +1,173 @@
+#pragma once
+/// @file
+/// The controller step that every generated controller exposes (generated/<name>/<name>.hpp).
+///
+///   f  = Fx (x − x_p) + Fr (x_ref − x_p) + Fw vec(preview) + f0
+///   U* = argmin ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub        (SolveBoxQp, box_qp.hpp)
+///   thrust = F_trim + U*_0
+///
+/// Contract, for an onboard integrator:
+/// - No heap, no exceptions, bounded work (the solver's iteration caps); all memory is the
+///   caller's Workspace (one per controller instance, nothing hidden in statics).
+/// - `thrust` is always finite and within the absolute input bounds [input_lower, input_upper].
+/// - kInvalidInput when a state, reference or preview entry is non-finite or larger in
+///   magnitude than kSignalLimit, or when the solver rejects the data: then `thrust` is the
+///   trim thrust F_trim (the equilibrium at the operating point, clamped to the bounds) and the
+///   warm start is forgotten.
+/// - kMaxIterations: the solver hit a cap; `thrust` comes from the best feasible iterate and
+///   StepInfo::optimality bounds its distance to the optimum. Safe to apply.
+/// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
+///   solver's active set; MpcReset() forgets it.
+
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/status.hpp"
+
+namespace holdfast::runtime {
+
+/// Result of one controller step (the solver's counters and certified accuracy).
+using StepInfo = SolveInfo;
+
+/// Largest accepted magnitude of any state, reference or preview entry (model units). Beyond
+/// it the linear prediction is meaningless and float arithmetic could overflow.
+inline constexpr double kSignalLimit = 1e6;
+
+/// The constant data of a generated controller: views over its constexpr arrays (row-major).
+template <typename Scalar_, int Nx, int Nu, int Np, int N>
+struct MpcProblem {
+  using Scalar = Scalar_;
+  static constexpr int kNumStates = Nx;
+  static constexpr int kNumInputs = Nu;
+  static constexpr int kNumPreviewed = Np;
+  static constexpr int kHorizon = N;
+  static constexpr int kNumDecisionVariables = Nu * N;
+  using StateVector = Eigen::Matrix<Scalar, Nx, 1>;
+  using InputVector = Eigen::Matrix<Scalar, Nu, 1>;
+  using PreviewMatrix = Eigen::Matrix<Scalar, Np, N>;  ///< column j: previewed disturbance at step j
+  using DecisionVector = Eigen::Matrix<Scalar, Nu * N, 1>;
+
+  /// Caller-owned memory of one controller instance.
+  struct Workspace {
+    BoxQpWorkspace<Scalar, Nu * N> solver;
+    DecisionVector linear;         ///< f of the last step
+    DecisionVector solution;       ///< U* of the last step
+    DecisionVector warm_start;     ///< shifted previous solution
+    bool has_solution = false;     ///< whether `solution` may seed the next step
+  };
+
+  const Scalar* operating_state = nullptr;   ///< x_p (Nx)
+  const Scalar* trim_input = nullptr;        ///< F_trim (Nu)
+  const Scalar* input_lower = nullptr;       ///< absolute bounds (Nu)
+  const Scalar* input_upper = nullptr;
+  const Scalar* deviation_lower = nullptr;   ///< lb = tile(lower − F_trim) (Nu·N)
+  const Scalar* deviation_upper = nullptr;   ///< ub (Nu·N)
+  const Scalar* hessian = nullptr;           ///< H (Nu·N × Nu·N)
+  const Scalar* hessian_inverse = nullptr;   ///< H⁻¹
+  const Scalar* state_map = nullptr;         ///< Fx (Nu·N × Nx)
+  const Scalar* reference_map = nullptr;     ///< Fr (Nu·N × Nx)
+  const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
+  const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
+  Scalar eigenvalue_min = Scalar(0);         ///< lower bound on λ_min(H)
+  Scalar eigenvalue_max = Scalar(0);         ///< upper bound on λ_max(H)
+  int max_newton_iterations = 0;
+  int max_gradient_iterations = 0;
+  Scalar tolerance = Scalar(0);              ///< bound on ‖U − U*‖₂ [input units]
+};
+
+namespace detail {
+
+template <typename Derived>
+bool WithinSignalLimit(const Eigen::MatrixBase<Derived>& v) noexcept {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const double value = static_cast<double>(v.coeff(i));
+    // Written so that NaN fails the test.
+    if (!(value >= -kSignalLimit && value <= kSignalLimit)) return false;
+  }
+  return true;
+}
+
+template <typename Problem>
+void SafeThrust(const Problem& p, typename Problem::InputVector& thrust) noexcept {
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    const auto value = p.trim_input[i];
+    thrust(i) = value < p.input_lower[i] ? p.input_lower[i] : (value > p.input_upper[i] ? p.input_upper[i] : value);
+  }
+}
+
+}  // namespace detail
+
+/// Forgets the warm start.
+template <typename Workspace>
+void MpcReset(Workspace& workspace) noexcept {
+  workspace.has_solution = false;
+}
+
+/// One controller sample (see the file comment for the contract).
+template <typename Scalar, int Nx, int Nu, int Np, int N>
+[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N>& p,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::StateVector& x_measured,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::StateVector& x_reference,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::PreviewMatrix& preview,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N>::Workspace& w,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N>::InputVector& thrust) noexcept {
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N>;
+  constexpr int Nz = Problem::kNumDecisionVariables;
+  constexpr int kRowMajor = Eigen::RowMajor;
+  using StateMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nx, Nx == 1 ? Eigen::ColMajor : kRowMajor>>;
+  using StateVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, 1>>;
+  using DecisionMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>>;
+  using DecisionVector = typename Problem::DecisionVector;
+
+  if (!detail::WithinSignalLimit(x_measured) || !detail::WithinSignalLimit(x_reference) ||
+      !detail::WithinSignalLimit(preview)) {
+    detail::SafeThrust(p, thrust);
+    w.has_solution = false;
+    StepInfo info;
+    info.status = SolveStatus::kInvalidInput;
+    info.optimality = std::numeric_limits<double>::infinity();
+    return info;
+  }
+
+  const StateVectorMap x_p(p.operating_state);
+  w.linear.noalias() = StateMap(p.state_map) * (x_measured - x_p);
+  w.linear.noalias() += StateMap(p.reference_map) * (x_reference - x_p);
+  if constexpr (Np > 0) {
+    using PreviewMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Np * N, kRowMajor>>;
+    using PreviewVector = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>;
+    w.linear.noalias() += PreviewMap(p.preview_map) * PreviewVector(preview.data());
+  }
+  w.linear += DecisionMap(p.constant_term);
+
+  const DecisionVector* warm = nullptr;
+  if (w.has_solution) {
+    w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
+    w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
+    warm = &w.warm_start;
+  }
+  const BoxQpData<Scalar, Nz> data =
+      MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
+  BoxQpSettings<Scalar> settings;
+  settings.tolerance = p.tolerance;
+  settings.max_newton_iterations = p.max_newton_iterations;
+  settings.max_gradient_iterations = p.max_gradient_iterations;
+  const StepInfo info = SolveBoxQp<Scalar, Nz>(data, w.linear,
+                                               DecisionMap(p.deviation_lower), DecisionMap(p.deviation_upper), warm,
+                                               settings, w.solver, w.solution);
+  if (info.status == SolveStatus::kInvalidInput) {
+    detail::SafeThrust(p, thrust);
+    w.has_solution = false;
+    return info;
+  }
+  w.has_solution = true;
+  for (int i = 0; i < Nu; ++i) {
+    // Clamp: F_trim + lb can round one ulp past the absolute bound.
+    const Scalar value = p.trim_input[i] + w.solution(i);
+    thrust(i) = value < p.input_lower[i] ? p.input_lower[i] : (value > p.input_upper[i] ? p.input_upper[i] : value);
+  }
+  return info;
+}
+
+}  // namespace holdfast::runtime
