@@ -1,5 +1,6 @@
 #include "holdfast/gen/generate.hpp"
 
+#include <complex>
 #include <cstring>
 #include <stdexcept>
 
@@ -55,7 +56,17 @@ GeneratedController Generate(const ControllerSpec& spec) {
     case TerminalWeight::kMatrix:
       g.terminal_weight = spec.terminal_weight;
       break;
-    case TerminalWeight::kDare:
+    case TerminalWeight::kDare: {
+      std::complex<double> lambda;
+      int state = -1;
+      if (FindUnstabilisableMode(g.discrete.state, g.discrete.input, &lambda, &state) >= 0) {
+        throw std::invalid_argument(fmt::format(
+            "{}: [weights].terminal = \"dare\": (A, B) is not stabilisable: the mode with eigenvalue {:.6g}{:+.6g}i, "
+            "mostly state {} ({}), cannot be influenced by the inputs, so no infinite-horizon cost exists. Fix: use "
+            "terminal = \"Q\" or a terminal matrix, or enable an actuator that reaches that mode",
+            spec.source_path, lambda.real(), lambda.imag(), g.model.states[static_cast<size_t>(state)].name,
+            g.model.states[static_cast<size_t>(state)].description));
+      }
       try {
         g.riccati = SolveDiscreteRiccati(g.discrete.state, g.discrete.input, spec.state_weight, spec.input_weight);
       } catch (const std::exception& e) {
@@ -63,6 +74,7 @@ GeneratedController Generate(const ControllerSpec& spec) {
       }
       g.terminal_weight = g.riccati->cost;
       break;
+    }
   }
   g.qp = Condense(g.discrete, spec.previewed_channels, spec.state_weight, spec.input_weight, g.terminal_weight, spec.horizon);
 

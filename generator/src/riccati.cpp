@@ -23,12 +23,13 @@ int FindUnstabilisableMode(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, s
     Eigen::MatrixXcd pbh(n, n + B.cols());
     pbh.leftCols(n) = A.cast<std::complex<double>>() - lambda * Eigen::MatrixXcd::Identity(n, n);
     pbh.rightCols(B.cols()) = B.cast<std::complex<double>>();
-    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXcd>(pbh).singularValues();
-    if (sigma(n - 1) <= 1e-9 * scale) {
+    const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(pbh, Eigen::ComputeFullU);
+    if (svd.singularValues()(n - 1) <= 1e-9 * scale) {
       if (eigenvalue) *eigenvalue = lambda;
       if (dominant_state) {
+        // The left singular vector z with zᴴ[A − λI, B] = 0 is the unreachable direction.
         Eigen::Index index = 0;
-        eig.eigenvectors().col(k).cwiseAbs().maxCoeff(&index);
+        svd.matrixU().col(n - 1).cwiseAbs().maxCoeff(&index);
         *dominant_state = static_cast<int>(index);
       }
       return static_cast<int>(k);

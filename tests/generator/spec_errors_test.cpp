@@ -117,7 +117,8 @@ TEST_CASE("Spec error: terminal = dare with an unstabilisable pair is an error")
   std::string text = Replace(kValidSpec, "terminal = \"Q\"", "terminal = \"dare\"");
   text = Replace(text, "upper = 50.0", "upper = 50.0\ndisabled = [\"F3\", \"F4\"]");
   const std::string m = GenerateError(text);
-  CHECK(m.find("bad.toml: [weights].terminal = \"dare\": SolveDiscreteRiccati(): (A, B) is not stabilisable") != std::string::npos);
+  CHECK(m.find("bad.toml: [weights].terminal = \"dare\": (A, B) is not stabilisable") != std::string::npos);
+  CHECK(m.find("mostly state v (sway velocity (body))") != std::string::npos);
   CHECK(m.find("use terminal = \"Q\"") != std::string::npos);
 }
 

@@ -31,7 +31,7 @@ Eigen::MatrixXd RiccatiResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 
 /// Index of the first mode of A with |λ| ≥ 1 that B cannot reach (PBH test), or -1 when
 /// (A, B) is stabilisable. `eigenvalue` receives the mode's eigenvalue, `dominant_state` the
-/// state with the largest share of its eigenvector.
+/// state with the largest share of the unreachable direction (left null vector of [A − λI, B]).
 int FindUnstabilisableMode(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double>* eigenvalue,
                            int* dominant_state);
 
