@@ -1,1 +1,6 @@
-# filled in by later parts
+# Desktop examples and validation: they simulate the plant with holdfast::models (double).
+if(NOT TARGET fmt::fmt)
+  find_package(fmt REQUIRED)  # found at the top level only when HOLDFAST_BUILD_GENERATOR is ON
+endif()
+
+add_subdirectory(appendix_a2)
