@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// One closed-loop run: the nonlinear koch2017 plant (RK4 at the scenario's plant step, from
+/// the trim equilibrium) with a controller, and the figures the summary reports.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers.hpp"
+#include "scenario.hpp"
+
+namespace holdfast::validation {
+
+enum class ControllerKind { kOpenLoop, kPilim, kMpc };
+
+struct RunSpec {
+  Scenario scenario;
+  ControllerKind controller = ControllerKind::kMpc;
+  double certainty = 1.0;   ///< c, MPC only
+  int log_every = 10;       ///< plant steps between logged rows
+
+  std::string ControllerName() const;
+  /// File stem, e.g. "pitch_mpc_c080", "surge_pilim".
+  std::string Id() const;
+};
+
+struct LogRow {
+  double time = 0.0;
+  State state;
+  Thrust thrust;
+  Vector6 disturbance;
+  const SampleRecord* sample = nullptr;  ///< latest MPC sample, or nullptr
+};
+
+struct RunMetrics {
+  double peak_abs_theta_deg = 0.0, peak_abs_x_m = 0.0, peak_abs_z_m = 0.0;
+  double final_theta_deg = 0.0, final_x_m = 0.0;
+  double max_abs_thrust_n = 0.0;
+  std::optional<double> solve_us_median, solve_us_max;
+  int invalid_samples = 0, capped_samples = 0;  ///< MPC steps with invalid-input / max-iterations status
+  int max_newton_iterations = 0, max_gradient_iterations = 0;
+};
+
+struct RunResult {
+  RunSpec spec;
+  std::vector<LogRow> rows;
+  std::vector<SampleRecord> samples;
+  RunMetrics metrics;
+};
+
+/// Simulates the run; rows reference `samples` (kept alive in the result).
+RunResult RunClosedLoop(const RunSpec& spec);
+
+}  // namespace holdfast::validation

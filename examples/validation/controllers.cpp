@@ -1,0 +1,141 @@
+#include "controllers.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/QR>
+
+#include "koch2017/koch2017.hpp"
+
+namespace holdfast::validation {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegree = kPi / 180.0;
+
+Thrust TrimThrust() {
+  const auto& p = generated::koch2017::problem();
+  return Eigen::Map<const Thrust>(p.trim_input);
+}
+
+class OpenLoop final : public Controller {
+ public:
+  std::string name() const override { return "open_loop"; }
+  Thrust Compute(long, double, const State&) override { return TrimThrust(); }
+};
+
+/// PILIM (Koch 2017 §3.2, Fig. 3.3, Table 4.2): per DoF, an outer P loop on the pose error in
+/// the body frame, e_b = J(η)⁻¹ (η_ref − η), gives a velocity reference saturated at the speed
+/// limit; an inner PI loop on the body velocity gives the generalised force τ; the thrusts are
+/// T⁺ τ saturated at ±50 N. Anti-windup by conditional integration: a DoF's integrator stops
+/// while some thruster saturates and the DoF's error pushes its force further the same way.
+/// Continuous time: evaluated at every plant step, the integrators advanced by Euler at that step.
+class Pilim final : public Controller {
+ public:
+  explicit Pilim(double step) : step_(step) {
+    const Model model;
+    const Eigen::Matrix<double, 6, 6> T = model.Allocation();
+    allocation_inverse_ = T.completeOrthogonalDecomposition().pseudoInverse();
+    // Heave (and any other) integrator starts at the trim force, so the run starts at equilibrium.
+    const Vector6 trim_force = T * TrimThrust();
+    for (int i = 0; i < 6; ++i) integral_(i) = kVelocityI(i) > 0.0 ? trim_force(i) / kVelocityI(i) : 0.0;
+  }
+
+  std::string name() const override { return "pilim"; }
+
+  Thrust Compute(long, double, const State& x) override {
+    using std::cos;
+    using std::sin;
+    const double phi = x(Model::kRoll), theta = x(Model::kPitch), psi = x(Model::kYaw);
+    const double cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
+    const Eigen::Vector3d position_error = -x.segment<3>(Model::kNorth);  // η_ref = 0
+    const Eigen::Vector3d angle_error = -x.segment<3>(Model::kRoll);
+    Eigen::Matrix3d R;  // body → NED, eq. (2.5) upper block
+    R << cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,  //
+        sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,   //
+        -st, ct * sf, ct * cf;
+    Eigen::Matrix3d T_inverse;  // inverse of the Euler-rate matrix of eq. (2.5)
+    T_inverse << 1.0, 0.0, -st,  //
+        0.0, cf, ct * sf,        //
+        0.0, -sf, ct * cf;
+    Vector6 pose_error_body;
+    pose_error_body << R.transpose() * position_error, T_inverse * angle_error;
+    Vector6 velocity_reference = kPoseP.cwiseProduct(pose_error_body);
+    velocity_reference = velocity_reference.cwiseMax(-kSpeedLimit).cwiseMin(kSpeedLimit);
+    const Vector6 velocity_error = velocity_reference - x.head<6>();
+    const Vector6 force = kVelocityP.cwiseProduct(velocity_error) + kVelocityI.cwiseProduct(integral_);
+    const Thrust demanded = allocation_inverse_ * force;
+    const Thrust thrust = demanded.cwiseMax(-kThrustLimit).cwiseMin(kThrustLimit);
+    const bool saturated = (demanded - thrust).cwiseAbs().maxCoeff() > 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const bool winding_up = saturated && velocity_error(i) * force(i) > 0.0;
+      if (!winding_up) integral_(i) += velocity_error(i) * step_;
+    }
+    return thrust;
+  }
+
+ private:
+  // Table 4.2 in SI units, angles in radians; roll gains are zero (roll is uncontrollable).
+  inline static const Vector6 kPoseP = (Vector6() << 1.85, 1.0, 1.0, 0.0, 4.0, 5.0).finished();
+  inline static const Vector6 kVelocityP = (Vector6() << 3500.0, 3500.0, 3500.0, 0.0, 1000.0, 3000.0).finished();
+  inline static const Vector6 kVelocityI = (Vector6() << 300.0, 300.0, 300.0, 0.0, 100.0, 300.0).finished();
+  inline static const Vector6 kSpeedLimit =
+      (Vector6() << 1.25, 0.25, 0.17, 0.0, 22.5 * kDegree, 36.0 * kDegree).finished();
+  static constexpr double kThrustLimit = 50.0;
+
+  double step_;
+  Eigen::Matrix<double, 6, 6> allocation_inverse_;
+  Vector6 integral_ = Vector6::Zero();
+};
+
+class Mpc final : public Controller {
+ public:
+  Mpc(const Scenario& scenario, double certainty)
+      : scenario_(scenario), certainty_(certainty),
+        steps_per_sample_(std::lround(generated::koch2017::kSampleTime / scenario.plant_step)),
+        workspace_(std::make_unique<generated::koch2017::Workspace>()) {
+    generated::koch2017::Reset(*workspace_);
+  }
+
+  std::string name() const override { return "mpc"; }
+
+  Thrust Compute(long step, double, const State& x) override {
+    namespace ctl = generated::koch2017;
+    if (step % steps_per_sample_ == 0) {
+      const long k = step / steps_per_sample_;
+      ctl::PreviewMatrix preview;
+      for (int j = 0; j < ctl::kHorizon; ++j) {
+        // Eq. (4.1): c·w((k + j) Ts), held over prediction step j.
+        preview.col(j) = certainty_ * scenario_.Disturbance(static_cast<double>(k + j) * ctl::kSampleTime);
+      }
+      const ctl::StateVector reference = ctl::StateVector::Zero();
+      const auto start = std::chrono::steady_clock::now();
+      const auto info = ctl::Step(x, reference, preview, *workspace_, held_);
+      const auto stop = std::chrono::steady_clock::now();
+      samples_.push_back({static_cast<double>(k) * ctl::kSampleTime, static_cast<int>(info.status), info.newton_iterations,
+                          info.gradient_iterations, info.optimality,
+                          std::chrono::duration<double, std::micro>(stop - start).count()});
+    }
+    return held_;
+  }
+
+  const std::vector<SampleRecord>& samples() const override { return samples_; }
+
+ private:
+  Scenario scenario_;
+  double certainty_;
+  long steps_per_sample_;
+  std::unique_ptr<generated::koch2017::Workspace> workspace_;
+  Thrust held_ = TrimThrust();
+  std::vector<SampleRecord> samples_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeOpenLoop() { return std::make_unique<OpenLoop>(); }
+std::unique_ptr<Controller> MakePilim(const Scenario& scenario) { return std::make_unique<Pilim>(scenario.plant_step); }
+std::unique_ptr<Controller> MakeMpc(const Scenario& scenario, double certainty) {
+  return std::make_unique<Mpc>(scenario, certainty);
+}
+
+}  // namespace holdfast::validation

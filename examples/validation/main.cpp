@@ -1,0 +1,87 @@
+// holdfast-validate: the thesis's closed-loop experiments (section 4.2) with the generated
+// koch2017 controller, PILIM and open loop, against the nonlinear plant. docs/validation.md.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "closed_loop.hpp"
+#include "report.hpp"
+
+namespace {
+
+using namespace holdfast::validation;
+
+int Run(int argc, char** argv) {
+  CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 controller (docs/validation.md)."};
+  std::string out = "out/validation";
+  std::vector<std::string> scenarios{"pitch", "surge"};
+  std::vector<std::string> controllers{"open_loop", "pilim", "mpc"};
+  std::vector<double> certainties{100, 99, 95, 90, 80, 70, 50, 0};
+  bool no_plots = false;
+  int log_every = 10;
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge")->capture_default_str()
+      ->check(CLI::IsMember({"pitch", "surge"}));
+  app.add_option("--controller", controllers, "controllers: open_loop, pilim, mpc")->capture_default_str()
+      ->check(CLI::IsMember({"open_loop", "pilim", "mpc"}));
+  app.add_option("--certainty", certainties, "MPC certainty factors c [%]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  app.add_option("--log-every", log_every, "plant steps (1 ms) between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_flag("--no-plots", no_plots, "write CSVs only");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  std::vector<RunSpec> specs;
+  for (const std::string& name : scenarios) {
+    const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
+    for (const std::string& c : controllers) {
+      if (c == "mpc") {
+        for (double certainty : certainties) specs.push_back({scenario, ControllerKind::kMpc, certainty / 100.0, log_every});
+      } else {
+        specs.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every});
+      }
+    }
+  }
+  std::filesystem::create_directories(out);
+  std::vector<RunResult> runs;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    RunResult run = RunClosedLoop(specs[i]);
+    const std::string csv = fmt::format("{}/{}.csv", out, run.spec.Id());
+    WriteRunCsv(csv, run);
+    fmt::print("[{:2}/{}] {:<18} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
+               run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
+    run.rows.clear();  // the CSV has them; keep memory flat
+    runs.push_back(std::move(run));
+  }
+  WriteSummaryCsv(out + "/summary.csv", runs);
+  fmt::print("\n{}\nsummary: {}/summary.csv\n", ComparisonTable(runs), out);
+  if (!no_plots) {
+    const std::string script = HOLDFAST_SOURCE_DIR "/scripts/plot_validation.py";
+    const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, out);
+    if (std::system(command.c_str()) != 0) {
+      fmt::print(stderr, "holdfast-validate: warning: plotting failed ({}); the CSVs are complete\n", command);
+    } else {
+      fmt::print("plots: {}/*.png\n", out);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "holdfast-validate: error: {}\n", e.what());
+    return 1;
+  }
+}

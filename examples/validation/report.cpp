@@ -1,0 +1,101 @@
+#include "report.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace holdfast::validation {
+namespace {
+
+struct File {
+  explicit File(const std::string& path) : handle(std::fopen(path.c_str(), "w")) {
+    if (!handle) throw std::runtime_error(fmt::format("cannot write {}. Fix: check --out", path));
+  }
+  ~File() { std::fclose(handle); }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  std::FILE* handle;
+};
+
+std::string Optional(const std::optional<double>& v, const char* format = "{:.2f}") {
+  return v ? fmt::format(fmt::runtime(format), *v) : "";
+}
+
+/// What the thesis reports for a run (section 4.3), or "" where it gives no figure.
+std::string ThesisFigure(const RunSpec& s) {
+  const bool pitch = s.scenario.name == "pitch";
+  const int c = static_cast<int>(std::lround(s.certainty * 100));
+  switch (s.controller) {
+    case ControllerKind::kOpenLoop: return pitch ? "theta > 40 deg" : "x drifts 20 m";
+    case ControllerKind::kPilim: return pitch ? "theta 0.2 deg" : "x a few mm";
+    case ControllerKind::kMpc:
+      if (c == 100) return pitch ? "theta ~0.01 deg (Fig 4.6: 0.015)" : "x a few tenths of a mm";
+      if (c == 80) return pitch ? "theta ~ PILIM's (Fig 4.10: 0.2)" : "x ~ PILIM's (Fig 4.21: 2.5 mm)";
+      if (c == 0) return pitch ? "theta 5.4 deg, z 2 mm" : "x 3 cm";
+      return "";
+  }
+  return "";
+}
+
+}  // namespace
+
+void WriteRunCsv(const std::string& path, const RunResult& run) {
+  File f(path);
+  const bool mpc = run.spec.controller == ControllerKind::kMpc;
+  std::fprintf(f.handle, "time_s,u,v,w,p,q,r,x,y,z,phi,theta,psi,F1,F2,F3,F4,F5,F6,w1,w2,w3,w4,w5,w6%s\n",
+               mpc ? ",status,newton_iterations,gradient_iterations,optimality_N,solve_us" : "");
+  for (const LogRow& row : run.rows) {
+    std::string line = fmt::format("{:.3f}", row.time);
+    for (int i = 0; i < 12; ++i) line += fmt::format(",{:.9g}", row.state(i));
+    for (int i = 0; i < 6; ++i) line += fmt::format(",{:.9g}", row.thrust(i));
+    for (int i = 0; i < 6; ++i) line += fmt::format(",{:.9g}", row.disturbance(i));
+    if (mpc && row.sample) {
+      line += fmt::format(",{},{},{},{:.3g},{:.2f}", row.sample->status, row.sample->newton_iterations,
+                          row.sample->gradient_iterations, row.sample->optimality, row.sample->solve_us);
+    } else if (mpc) {
+      line += ",,,,,";
+    }
+    std::fprintf(f.handle, "%s\n", line.c_str());
+  }
+}
+
+void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs) {
+  File f(path);
+  std::fprintf(f.handle,
+               "scenario,controller,certainty,peak_abs_theta_deg,peak_abs_x_m,peak_abs_z_m,final_theta_deg,final_x_m,"
+               "max_abs_thrust_N,solve_us_median,solve_us_max,invalid_samples,capped_samples,max_newton_iterations,"
+               "max_gradient_iterations\n");
+  for (const RunResult& r : runs) {
+    const RunMetrics& m = r.metrics;
+    const bool mpc = r.spec.controller == ControllerKind::kMpc;
+    std::fprintf(f.handle, "%s\n",
+                 fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{},{},{}", r.spec.scenario.name,
+                             r.spec.ControllerName(), mpc ? fmt::format("{:g}", r.spec.certainty) : "",
+                             m.peak_abs_theta_deg, m.peak_abs_x_m, m.peak_abs_z_m, m.final_theta_deg, m.final_x_m,
+                             m.max_abs_thrust_n, Optional(m.solve_us_median), Optional(m.solve_us_max),
+                             mpc ? std::to_string(m.invalid_samples) : "", mpc ? std::to_string(m.capped_samples) : "",
+                             mpc ? std::to_string(m.max_newton_iterations) : "",
+                             mpc ? std::to_string(m.max_gradient_iterations) : "")
+                     .c_str());
+  }
+}
+
+std::string ComparisonTable(const std::vector<RunResult>& runs) {
+  std::string out = fmt::format("{:<8} {:<10} {:>5} | {:>12} {:>12} {:>12} {:>11} | {:>10} {:>9} | {}\n", "scenario",
+                                "controller", "c[%]", "|theta|max°", "|x|max [m]", "|z|max [m]", "|F|max [N]",
+                                "solve µs", "max µs", "thesis");
+  out += std::string(130, '-') + "\n";
+  for (const RunResult& r : runs) {
+    const RunMetrics& m = r.metrics;
+    const bool mpc = r.spec.controller == ControllerKind::kMpc;
+    out += fmt::format("{:<8} {:<10} {:>5} | {:>12.4g} {:>12.4g} {:>12.4g} {:>11.4g} | {:>10} {:>9} | {}\n",
+                       r.spec.scenario.name, r.spec.ControllerName(),
+                       mpc ? fmt::format("{:g}", r.spec.certainty * 100) : "-", m.peak_abs_theta_deg, m.peak_abs_x_m,
+                       m.peak_abs_z_m, m.max_abs_thrust_n, Optional(m.solve_us_median), Optional(m.solve_us_max),
+                       ThesisFigure(r.spec));
+  }
+  return out;
+}
+
+}  // namespace holdfast::validation

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Plots of holdfast-validate (docs/validation.md), after the thesis's Figures 4.4-4.25.
+
+usage: plot_validation.py OUT_DIR
+Reads OUT_DIR/summary.csv and OUT_DIR/<run>.csv; writes OUT_DIR/<run>.png (position and
+orientation panels), OUT_DIR/input_usage_{pitch,surge}.png (Figs 4.14 and 4.25) and
+OUT_DIR/peak_vs_certainty.png. Needs Debian's python3-matplotlib (run with /usr/bin/python3).
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def column(rows, name, scale=1.0):
+    return [float(r[name]) * scale for r in rows]
+
+
+def title_of(run_id):
+    scenario, rest = run_id.split("_", 1)
+    if rest.startswith("mpc_c"):
+        label = f"MPC (c={int(rest[5:])}%)"
+    elif rest == "pilim":
+        label = "PILIM"
+    elif rest.startswith("mpc_offset_free_c"):
+        label = f"offset-free MPC (c={int(rest[len('mpc_offset_free_c'):])}%)"
+    else:
+        label = rest.replace("_", " ")
+    return f"{scenario} disturbance, {label}"
+
+
+def plot_run(out, run_id):
+    rows = read_csv(os.path.join(out, run_id + ".csv"))
+    t = column(rows, "time_s")
+    deg = 180.0 / math.pi
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 3.8))
+    for name, label in (("x", "x"), ("y", "y"), ("z", "z (depth)")):
+        ax1.plot(t, column(rows, name), label=label)
+    ax1.set_xlabel("time [s]")
+    ax1.set_ylabel("position [m]")
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(loc="best")
+    for name, label in (("phi", "φ"), ("theta", "θ"), ("psi", "ψ")):
+        ax2.plot(t, column(rows, name, deg), label=label)
+    ax2.set_xlabel("time [s]")
+    ax2.set_ylabel("orientation [deg]")
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(loc="best")
+    fig.suptitle(title_of(run_id))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, run_id + ".png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_input_usage(out, scenario, mpc_id, pilim_id):
+    """Fig 4.14 (pitch: heave thrusters and θ) / Fig 4.25 (surge: surge thrusters and x)."""
+    pitch = scenario == "pitch"
+    thrusters = ("F5", "F6") if pitch else ("F1", "F2")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for ax, run_id in zip(axes, (mpc_id, pilim_id)):
+        path = os.path.join(out, run_id + ".csv")
+        if not os.path.exists(path):
+            continue
+        rows = [r for r in read_csv(path) if float(r["time_s"]) <= 25.0]
+        t = column(rows, "time_s")
+        if pitch:
+            ax.plot(t, column(rows, "theta", 180.0 / math.pi), color="black", label="θ")
+            ax.set_ylabel("orientation [deg]")
+        else:
+            ax.plot(t, column(rows, "x"), color="black", label="x")
+            ax.set_ylabel("position [m]")
+        ax.set_xlabel("time [s]")
+        ax.grid(True, alpha=0.3)
+        twin = ax.twinx()
+        for name in thrusters:
+            twin.step(t, column(rows, name), where="post", label=name)
+        twin.set_ylabel(f"thruster force ({'heave' if pitch else 'surge'}) [N]")
+        lines = ax.get_legend_handles_labels()
+        lines2 = twin.get_legend_handles_labels()
+        ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="best")
+        ax.set_title(title_of(run_id))
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, f"input_usage_{scenario}.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_peaks(out, summary):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for ax, scenario in zip(axes, ("pitch", "surge")):
+        key, unit = ("peak_abs_theta_deg", "peak |θ| [deg]") if scenario == "pitch" else ("peak_abs_x_m", "peak |x| [m]")
+        rows = [r for r in summary if r["scenario"] == scenario]
+        for controller, marker in (("mpc", "o-"), ("mpc_offset_free", "s-")):
+            pts = sorted((float(r["certainty"]) * 100, float(r[key])) for r in rows
+                         if r["controller"] == controller and r["certainty"] != ""
+                         and r.get("rate_limit_N", "") in ("", "0") and r.get("thruster_lag_s", "") in ("", "0"))
+            if pts:
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker,
+                        label="MPC" if controller == "mpc" else "offset-free MPC")
+        pilim = [float(r[key]) for r in rows if r["controller"] == "pilim"
+                 and r.get("thruster_lag_s", "") in ("", "0")]
+        if pilim:
+            ax.axhline(pilim[0], color="gray", linestyle="--", label="PILIM")
+        ax.set_yscale("log")
+        ax.set_xlabel("certainty c [%]")
+        ax.set_ylabel(unit)
+        ax.set_title(f"{scenario} disturbance")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="best")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "peak_vs_certainty.png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    out = sys.argv[1]
+    summary = read_csv(os.path.join(out, "summary.csv"))
+    for name in sorted(os.listdir(out)):
+        if name.endswith(".csv") and name != "summary.csv":
+            plot_run(out, name[:-4])
+    for scenario in ("pitch", "surge"):
+        plot_input_usage(out, scenario, f"{scenario}_mpc_c100", f"{scenario}_pilim")
+    plot_peaks(out, summary)
+
+
+if __name__ == "__main__":
+    main()
