@@ -4,3 +4,10 @@ if(NOT TARGET fmt::fmt)
 endif()
 
 add_subdirectory(appendix_a2)
+
+# Other examples join when their folder has a CMakeLists.txt.
+foreach(example validation)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${example}/CMakeLists.txt)
+    add_subdirectory(${example})
+  endif()
+endforeach()

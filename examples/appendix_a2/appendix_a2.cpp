@@ -233,7 +233,7 @@ std::vector<Row> BuildTable() {
   const std::string half_unit_0 = "±0.5, half a unit in the last digit";
   // Acceleration times: the thesis marks them "≈" and reads them off Figs. A.3–A.8 without saying
   // when a curve that approaches its asymptote exponentially has "reached" it. Moving the
-  // definition from 99 % to 99.9 % of terminal lengthens every one of them by 30–45 % (surge
+  // definition from 99 % to 99.9 % of terminal lengthens every one of them by about 45 % (surge
   // 5.3 s → 7.6 s), so a band tighter than ±30 % would test the definition, not the model.
   const double acceleration_band = 0.30;
   const std::string acceleration_text = "±30 %, \"≈\" off a plot, no definition of \"reached\"";
@@ -282,8 +282,8 @@ std::vector<Row> BuildTable() {
   }
   const PitchRateRange pitch_range = RunPitchRateRange();
   // "between 25 deg/s and 46 deg/s" is read off Fig. A.7 (10 deg/s grid): ± a tenth of the grid.
-  // The model gives 24.1; (A.6) prints the thrust coefficient 0.6/(I_y + A5) = 0.0102 as 0.01, and
-  // with 0.0102 the minimum is 25.0 (docs/model.md).
+  // The model gives 24.1. The minimum is sensitive to the pitch-thrust coefficient of (A.6),
+  // 0.6/(I_y + A5) = 0.0102 printed as 0.01: 22.6–25.6 deg/s over 0.0095–0.0105 (docs/model.md).
   rows.push_back(Around("A.2.2", "pitch (F5 = -50, F6 = 50): min rate after first peak", "deg/s", "25",
                         pitch_range.minimum * kDegPerRad, 25.0, 1.0, "±1, off Fig. A.7 (10 deg/s grid)"));
   rows.push_back(Around("A.2.2", "pitch (F5 = -50, F6 = 50): max rate", "deg/s", "46", pitch_range.maximum * kDegPerRad,
@@ -311,16 +311,18 @@ std::vector<Row> BuildTable() {
   rows.push_back(Around("A.2.3", "sway coast-down: distance", "m", "1.1", sway_coast.distance, 1.1, 0.05, half_unit_1));
   rows.push_back(Around("A.2.3", "sway coast-down: time to rest", "s", "50", sway_coast.time_to_rest, 50.0,
                         ln2 / (3.4e-3 * 20.0), "±10.2 = ln2/a, threshold x2 or /2"));
-  // 52° is not reproduced at ±0.5: the model gives 51.5. The angle is (1/(0.017·112.5))·
-  // ln(1 + 112.5 r0/20) and 0.017 = 1/(I_z + A6) is printed with two digits: within its rounding
-  // (0.0165–0.0175) the angle moves by ±1.5° (docs/model.md).
+  // 52° is not reproduced at ±0.5: the model gives 51.4. The angle is ln(1 + 112.5 r0/20)/
+  // (0.017·112.5), and the damping factor 0.017 = 1/(I_z + A6) of (A.7) is printed with two
+  // digits: over its rounding interval 0.0165–0.0175 the angle goes from 53.4° to 49.6°, ±1.9°
+  // (docs/model.md).
   rows.push_back(Around("A.2.3", "yaw coast-down: angle turned", "deg", "52", yaw_coast.distance * kDegPerRad, 52.0,
-                        1.5, "±1.5, rounding of 0.017 in (A.7)"));
+                        1.9, "±1.9, rounding of 0.017 in (A.7)"));
   rows.push_back(Around("A.2.3", "yaw coast-down: time to rest", "s", "15", yaw_coast.time_to_rest, 15.0,
                         ln2 / (0.017 * 20.0), "±2.0 = ln2/a, threshold x2 or /2"));
 
-  // A.2.4 Active braking. 1.3 s is not reproduced at ±0.05: the model gives 1.37 (from the printed
-  // 1.6 m/s instead of the terminal 1.633 m/s it would be 1.35). Fig. A.14 has a 1 s grid; ± a tenth.
+  // A.2.4 Active braking. 1.3 s is not reproduced at ±0.05: the model gives 1.36 (started from the
+  // printed 1.6 m/s instead of the terminal 1.633 m/s it gives 1.345, which rounds to 1.3).
+  // Fig. A.14 has a 1 s grid; ± a tenth of it.
   const ActiveBraking braking = RunActiveBraking();
   rows.push_back(Around("A.2.4", "active braking: time to rest", "s", "1.3", braking.time_to_rest, 1.3, 0.1,
                         "±0.1, off Fig. A.14 (1 s grid)"));

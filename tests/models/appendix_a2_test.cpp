@@ -87,9 +87,9 @@ TEST_CASE("models/appendix_a2: coasting from full speed covers 5.5 m in surge, 1
   const a2::CoastDown yaw = a2::RunCoastDown(a2::Motion::kYaw);
   CHECK(std::abs(surge.distance - 5.5) <= 0.05);
   CHECK(std::abs(sway.distance - 1.1) <= 0.05);
-  // 52° is not reproduced at ±0.5 (the model gives 51.5); 0.017 = 1/(I_z + A6) within its rounding
-  // moves the angle by ±1.5° (docs/model.md).
-  CHECK(std::abs(yaw.distance * kDegPerRad - 52.0) <= 1.5);
+  // 52° is not reproduced at ±0.5 (the model gives 51.4); the damping factor 0.017 of (A.7) over
+  // its rounding interval 0.0165–0.0175 moves the angle from 53.4° to 49.6° (docs/model.md).
+  CHECK(std::abs(yaw.distance * kDegPerRad - 52.0) <= 1.9);
   // Closed form of the whole coast-down: ∫v dt = ln(1 + b v0 / a) / (k b) for v' = −k v (b|v| + a).
   // The run stops at 50 s (Fig. A.9's window); by then the speed is below 1e-3·exp(−0.1365·6)
   // ≈ 4.4e-4 m/s, and what is left to travel is at most that over k·a = 0.1365 s⁻¹: 3.3 mm.
@@ -110,7 +110,7 @@ TEST_CASE("models/appendix_a2: coasting comes to rest after about 40 s (surge), 
 
 TEST_CASE("models/appendix_a2: full reverse thrust stops the vehicle in 1.3 s over just under 1 m") {
   const a2::ActiveBraking braking = a2::RunActiveBraking();
-  // Not reproduced at ±0.05: the model gives 1.37 s. Read off Fig. A.14 (1 s grid): ± a tenth.
+  // Not reproduced at ±0.05: the model gives 1.36 s. Read off Fig. A.14 (1 s grid): ± a tenth.
   CHECK(std::abs(braking.time_to_rest - 1.3) <= 0.1);
   CHECK(braking.distance > 0.9);
   CHECK(braking.distance < 1.0);

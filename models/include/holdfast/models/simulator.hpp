@@ -39,8 +39,9 @@ class Simulator {
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
 
-  /// Advances x from t over `duration` with the input held (ZOH), in steps of step() (the last
-  /// step is shortened so the run ends exactly at t + duration). Returns the new time.
+  /// Advances x from t over `duration` with the input held (ZOH), in round(duration / step())
+  /// steps of step() (at least one); the last step takes up the remainder (so it is at most
+  /// 1.5·step() long) and the run ends exactly at t + duration. Returns the new time.
   template <typename DisturbanceFunction>
   double Advance(State& x, const Input& thrust, DisturbanceFunction&& disturbance, double t,
                  double duration) const {
