@@ -1,0 +1,5 @@
+if(TARGET holdfast_validation)
+  holdfast_add_test(holdfast_examples_tests
+    SOURCES closed_loop_test.cpp
+    LIBS holdfast_validation holdfast::generator)
+endif()
