@@ -245,7 +245,7 @@ std::vector<Row> BuildTable() {
   rows.push_back(Around("A.2.1", "free rise: height risen in 10 s", "m", "2.5", rise.height_risen, 2.5, 0.05,
                         half_unit_1));
   // "Other DoF are not affected": with F = 0 and φ = θ = 0 every other derivative is exactly 0.
-  rows.push_back(Within("A.2.1", "free rise: largest |state| other than heave, depth", "SI", "0 (not affected)",
+  rows.push_back(Within("A.2.1", "free rise: largest other state (not heave, depth)", "SI", "0 (not affected)",
                         rise.largest_other_state, 0.0, 0.0, "exact"));
   const Release roll = RunRollRelease();
   const Release pitch = RunPitchRelease();
