@@ -1,0 +1,565 @@
+#pragma once
+/// @file
+/// Onboard solver for the strictly convex box-constrained QP of the condensed MPC:
+///
+///   minimise ½ UᵀHU + fᵀU   subject to   lb ≤ U ≤ ub      (U ∈ ℝ^Nz, H symmetric positive definite)
+///
+/// with H and M = H⁻¹ precomputed offline. Three phases (docs/solver.md):
+///   1. U = −M f; if it is inside the box, certify it (usually two mat-vecs in total).
+///   2. Dual active set (Goldfarb–Idnani) in the metric of M: from −M f (or from the warm start's
+///      active set) add the most violated bound, drop bounds whose multiplier reaches zero. The
+///      factor R of M_AA and P = M_{:,A} R⁻¹ are updated, never recomputed: O(a·Nz + a²) flops
+///      per iteration. (A primal–dual active-set / semismooth Newton iteration was measured first
+///      and cycles on these instances: docs/solver.md §3.)
+///   3. Fallback with a bounded cost: accelerated projected gradient with adaptive restart, and
+///      periodic active-set attempts from the face the gradient iterate has identified.
+///
+/// Every phase ends with the same certificate. With g = HU + f at a feasible U and v the
+/// projected (minimum-norm) gradient, U is the exact minimiser of the problem with f − v, and
+///   ‖U − U*‖₂ ≤ min( ‖v‖₂ / μ,  sqrt(vᵀMv / μ) ),   μ ≤ λ_min(H),
+/// a bound in input units, rigorous up to the rounding of g. The solver stops when it is at
+/// most settings.tolerance and reports it as SolveInfo::optimality.
+///
+/// Onboard rules: header-only, Eigen + standard library, no heap, no exceptions, no statics,
+/// every loop bounded by Nz or a settings cap. The two Nz×Nz matrices are read through maps and
+/// never copied; all vectors and the two Nz×Nz update matrices live in the caller's workspace.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "holdfast/runtime/dense_cholesky.hpp"
+#include "holdfast/runtime/status.hpp"
+
+namespace holdfast::runtime {
+
+/// The offline part of the QP: views over caller-owned (typically constexpr) arrays, not copies.
+/// Both matrices are symmetric, so row- or column-major storage gives the same map.
+template <typename Scalar, int Nz>
+struct BoxQpData {
+  using MatrixMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>>;
+  MatrixMap hessian;          ///< H (Nz×Nz), symmetric positive definite
+  MatrixMap inverse_hessian;  ///< M = H⁻¹ (Nz×Nz)
+  /// μ: a lower bound on λ_min(H), > 0. The error bound is rigorous only if μ ≤ λ_min(H), so the
+  /// generator should round the computed eigenvalue down (e.g. by a relative 1e-9).
+  Scalar min_eigenvalue;
+  Scalar max_eigenvalue;  ///< L: an upper bound on λ_max(H), ≥ μ
+  Scalar gradient_step;   ///< 1/L, the fast-gradient step
+  Scalar momentum;        ///< (√L − √μ)/(√L + √μ), the constant fast-gradient momentum, in [0, 1)
+};
+
+/// Builds BoxQpData from raw arrays of Nz·Nz values and the eigenvalue bounds (computes the step
+/// and momentum). The arrays must outlive the returned view.
+template <typename Scalar, int Nz>
+[[nodiscard]] BoxQpData<Scalar, Nz> MakeBoxQpData(const Scalar* hessian,
+                                                  const Scalar* inverse_hessian,
+                                                  Scalar min_eigenvalue,
+                                                  Scalar max_eigenvalue) noexcept {
+  using std::sqrt;
+  using MatrixMap = typename BoxQpData<Scalar, Nz>::MatrixMap;
+  const Scalar sqrt_l = sqrt(max_eigenvalue);
+  const Scalar sqrt_mu = sqrt(min_eigenvalue);
+  return BoxQpData<Scalar, Nz>{MatrixMap(hessian), MatrixMap(inverse_hessian), min_eigenvalue,
+                               max_eigenvalue, Scalar(1) / max_eigenvalue,
+                               (sqrt_l - sqrt_mu) / (sqrt_l + sqrt_mu)};
+}
+
+/// Default termination tolerance on the error bound [input units]: 1e-6 in double. In float the
+/// rounding of g alone makes the bound ≈ 1e-2 N on the thesis instances (docs/solver.md §6), so
+/// the float default is the smallest value it certifies reliably there.
+template <typename Scalar>
+constexpr Scalar DefaultBoxQpTolerance() noexcept {
+  return sizeof(Scalar) >= sizeof(double) ? Scalar(1e-6) : Scalar(2e-1);
+}
+
+/// Solver settings. The defaults bound the worst case at ≈ 700 Nz×Nz mat-vecs (docs/solver.md §5).
+template <typename Scalar>
+struct BoxQpSettings {
+  /// Stop when the certified bound on ‖U − U*‖₂ is at most this [input units]; > 0.
+  Scalar tolerance = DefaultBoxQpTolerance<Scalar>();
+  /// Cap on active-set (Newton) iterations over all phases, ≥ 0; 0 disables Phases 2 and the
+  /// Newton attempts of Phase 3 (Phase 1 still runs). One iteration adds or drops one bound and
+  /// costs at most 2·Nz² flops (two triangular solves and Nz axpys); a (re)start from a given set
+  /// also counts one and costs at most Nz³/3.
+  int max_newton_iterations = 120;
+  /// Cap on fast-gradient iterations (one Nz×Nz mat-vec each), ≥ 0.
+  int max_gradient_iterations = 400;
+  /// Fast-gradient iterations between two Newton attempts on the identified face, ≥ 1.
+  int newton_attempt_period = 50;
+  /// Active-set iterations per Newton attempt from a gradient iterate, ≥ 1.
+  int newton_attempt_iterations = 30;
+  /// Newton corrections U ← U − M v after Phase 1 when the bound misses the tolerance, ≥ 0.
+  int max_refinements = 1;
+  /// Inputs (f, lb, ub, warm start) with a magnitude above this are rejected as kInvalidInput;
+  /// > 0. Bounds must therefore be finite: use a large finite value for "unbounded".
+  Scalar input_limit = Scalar(1e10);
+};
+
+/// Caller-owned scratch memory, (2·Nz² + 17·Nz)·sizeof(Scalar) + 5·Nz bytes: 66 KB for Nz = 60 in
+/// double, 33 KB in float (static memory on a microcontroller). One per concurrent solver;
+/// nothing in it needs initialising and nothing persists between solves.
+template <typename Scalar, int Nz>
+struct BoxQpWorkspace {
+  static_assert(Nz >= 1, "BoxQpWorkspace: Nz must be positive");
+  using Vector = Eigen::Matrix<Scalar, Nz, 1>;
+
+  Vector unconstrained;      // −M f
+  Vector face_solution;      // equality-QP solution on the current face
+  Vector face_gradient;      // its gradient (multipliers on the active set)
+  Vector residual;           // projected gradient v
+  Vector scratch;            // M v, or H_{:,A} b_A + f
+  Vector best;               // feasible point with the smallest certified bound
+  Vector iterate;            // fast gradient: x_k
+  Vector previous;           // x_{k−1}
+  Vector extrapolated;       // y_k
+  Vector hess_iterate;       // H x_k
+  Vector hess_previous;      // H x_{k−1}
+  Vector hess_extrapolated;  // H y_k
+  Vector gradient;           // H y_k + f, then H x_k + f
+  Vector multipliers;        // w_A = g_A, in active-set order
+  Vector row;                // R⁻ᵀ M_{A,j}
+  Vector direction;          // M_AA⁻¹ M_{A,j}
+  Vector step;               // M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j}
+  Eigen::Matrix<Scalar, Nz, Nz> factor;       // R with RᵀR = M_AA (leading num_active block)
+  Eigen::Matrix<Scalar, Nz, Nz> basis;        // P = M_{:,A} R⁻¹ (first num_active columns)
+  std::array<int, Nz> active_index;           // A, in factor order
+  std::array<std::int8_t, Nz> state;          // −1 at lb, +1 at ub, 0 free
+  int num_active = 0;
+  bool residual_product_valid = false;  // scratch holds M·residual
+  Scalar best_bound = Scalar(0);
+};
+
+namespace detail {
+
+template <typename Scalar, int Nz>
+using VectorRef = Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>;
+
+template <typename Scalar, int Nz>
+bool WithinLimit(const VectorRef<Scalar, Nz>& x, Scalar limit) noexcept {
+  return (x.array().abs() <= limit).all();  // false for NaN and ±Inf
+}
+
+/// Projected gradient v (see the file comment) into `v`; returns ‖v‖₂.
+template <typename Scalar, int Nz>
+Scalar ProjectedGradient(const Eigen::Matrix<Scalar, Nz, 1>& u, const Eigen::Matrix<Scalar, Nz, 1>& g,
+                         const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
+                         Eigen::Matrix<Scalar, Nz, 1>& v) noexcept {
+  for (int i = 0; i < Nz; ++i) {
+    const bool at_lower = u(i) <= lb(i);
+    const bool at_upper = u(i) >= ub(i);
+    Scalar vi = g(i);
+    if (at_lower && at_upper) {
+      vi = Scalar(0);
+    } else if (at_lower) {
+      vi = vi < Scalar(0) ? vi : Scalar(0);
+    } else if (at_upper) {
+      vi = vi > Scalar(0) ? vi : Scalar(0);
+    }
+    v(i) = vi;
+  }
+  return v.norm();
+}
+
+/// Error bound at the feasible `u` whose gradient `g` is already computed. Computes the tighter
+/// sqrt(vᵀMv/μ) (one mat-vec, leaving M v in workspace.scratch) only if ‖v‖/μ misses the tolerance.
+template <typename Scalar, int Nz>
+Scalar BoundFromGradient(const BoxQpData<Scalar, Nz>& data, const Eigen::Matrix<Scalar, Nz, 1>& u,
+                         const Eigen::Matrix<Scalar, Nz, 1>& g, const VectorRef<Scalar, Nz>& lb,
+                         const VectorRef<Scalar, Nz>& ub, Scalar tolerance,
+                         BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  using std::sqrt;
+  const Scalar cheap = ProjectedGradient<Scalar, Nz>(u, g, lb, ub, w.residual) / data.min_eigenvalue;
+  w.residual_product_valid = false;
+  if (cheap <= tolerance) return cheap;
+  w.scratch.noalias() = data.inverse_hessian * w.residual;
+  w.residual_product_valid = true;
+  const Scalar energy = w.residual.dot(w.scratch);
+  const Scalar tight = sqrt((energy > Scalar(0) ? energy : Scalar(0)) / data.min_eigenvalue);
+  return tight < cheap ? tight : cheap;
+}
+
+/// Computes g = HU + f into `g` (one mat-vec) and returns the error bound at `u`.
+template <typename Scalar, int Nz>
+Scalar Certify(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+               const Eigen::Matrix<Scalar, Nz, 1>& u, const VectorRef<Scalar, Nz>& lb,
+               const VectorRef<Scalar, Nz>& ub, Scalar tolerance, Eigen::Matrix<Scalar, Nz, 1>& g,
+               BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  g.noalias() = data.hessian * u;
+  g += f;
+  return BoundFromGradient<Scalar, Nz>(data, u, g, lb, ub, tolerance, w);
+}
+
+/// Keeps `u` as the best point if its bound is smaller (NaN never wins).
+template <typename Scalar, int Nz>
+void ConsiderBest(const Eigen::Matrix<Scalar, Nz, 1>& u, Scalar bound,
+                  BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  if (bound < w.best_bound) {
+    w.best = u;
+    w.best_bound = bound;
+  }
+}
+
+/// Active set of a point: −1 at or below lb, +1 at or above ub, else 0 (fixed variables: −1).
+template <typename Scalar, int Nz>
+void StateFromPoint(const Eigen::Matrix<Scalar, Nz, 1>& u, const VectorRef<Scalar, Nz>& lb,
+                    const VectorRef<Scalar, Nz>& ub, std::array<std::int8_t, Nz>& state) noexcept {
+  for (int i = 0; i < Nz; ++i) {
+    state[static_cast<std::size_t>(i)] = u(i) <= lb(i) ? std::int8_t{-1}
+                                         : u(i) >= ub(i) ? std::int8_t{1}
+                                                         : std::int8_t{0};
+  }
+}
+
+enum class ActiveSetResult : std::uint8_t { kCertified, kNotCertified };
+
+/// Removes active entry k (factor column, index, multiplier) and frees its variable.
+template <typename Scalar, int Nz>
+void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  CholeskyDeleteInPlace(w.factor, w.num_active, k, w.basis);
+  w.state[static_cast<std::size_t>(w.active_index[static_cast<std::size_t>(k)])] = 0;
+  for (int p = k; p + 1 < w.num_active; ++p) {
+    w.active_index[static_cast<std::size_t>(p)] = w.active_index[static_cast<std::size_t>(p + 1)];
+    w.multipliers(p) = w.multipliers(p + 1);
+  }
+  --w.num_active;
+}
+
+/// For a candidate bound j: r = R⁻ᵀ M_{A,j} = P_{j,:}ᵀ into workspace.row (free, since
+/// P = M_{:,A} R⁻¹) and the step s = M_{:,j} − P r = M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j} into
+/// workspace.step (a axpys of length Nz). Returns the Schur complement M_jj − ‖r‖² = s_j.
+template <typename Scalar, int Nz>
+Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  w.step = data.inverse_hessian.col(j);
+  for (int p = 0; p < w.num_active; ++p) {
+    const Scalar rp = w.basis(j, p);
+    w.row(p) = rp;
+    w.step -= rp * w.basis.col(p);
+  }
+  return data.inverse_hessian(j, j) - w.row.head(w.num_active).squaredNorm();
+}
+
+/// Adds bound j (after PrepareColumn) to the factor R and to P = M_{:,A} R⁻¹.
+template <typename Scalar, int Nz>
+void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  using std::sqrt;
+  CholeskyAppendInPlace(w.factor, w.num_active, w.row, schur);
+  w.basis.col(w.num_active) = w.step / sqrt(schur);
+  w.active_index[static_cast<std::size_t>(w.num_active)] = j;
+  ++w.num_active;
+}
+
+/// Dual active set (Goldfarb–Idnani) in the metric of M = H⁻¹, for box constraints.
+/// Invariants: U = U_unc + M_{:,A} w_A with U_A = b_A, RᵀR = M_AA, and every multiplier has the
+/// right sign (w_i ≥ 0 at lb, ≤ 0 at ub): U is the optimum of the QP restricted to the bounds in
+/// A. Each iteration adds the most violated bound, or drops the first bound whose multiplier
+/// reaches zero on the way; the dual objective increases, so a set never repeats (in exact
+/// arithmetic). Starts from workspace.state (empty = from U_unc, else a warm start whose
+/// dual-infeasible bounds are dropped first). Cost per iteration: two triangular solves of size a
+/// and a axpys of length Nz, i.e. O(a² + a·Nz) flops, no refactorisation.
+template <typename Scalar, int Nz>
+ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+                                 const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
+                                 const BoxQpSettings<Scalar>& settings, int max_iterations,
+                                 BoxQpWorkspace<Scalar, Nz>& w, SolveInfo& info) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const Scalar pivot_floor = Scalar(64) * eps;
+  const auto side = [&](int i) -> std::int8_t { return w.state[static_cast<std::size_t>(i)]; };
+  const auto bound_of = [&](int i) -> Scalar { return side(i) < 0 ? lb(i) : ub(i); };
+  int iterations = 0;
+  const auto budget_left = [&]() {
+    return iterations < max_iterations && info.newton_iterations < settings.max_newton_iterations;
+  };
+
+  // Factor M_AA for the starting set by successive appends (a³/3 flops in total).
+  w.num_active = 0;
+  for (int i = 0; i < Nz; ++i) {
+    if (side(i) == 0) continue;
+    const Scalar schur = PrepareColumn<Scalar, Nz>(data, i, w);
+    if (schur > pivot_floor * data.inverse_hessian(i, i)) {
+      AppendActive<Scalar, Nz>(i, schur, w);
+    } else {
+      w.state[static_cast<std::size_t>(i)] = 0;
+    }
+  }
+  if (w.num_active > 0) {
+    ++info.newton_iterations;  // the start-up factorisation counts as one Newton iteration
+    ++iterations;
+    // w_A = M_AA⁻¹ (b_A − U_unc,A); drop the most dual-infeasible bound until all signs are right.
+    for (int guard = 0; guard < Nz && w.num_active > 0; ++guard) {
+      for (int p = 0; p < w.num_active; ++p) {
+        const int i = w.active_index[static_cast<std::size_t>(p)];
+        w.multipliers(p) = bound_of(i) - w.unconstrained(i);
+      }
+      CholeskySolveInPlace(w.factor, w.num_active, w.multipliers);
+      int worst = -1;
+      Scalar worst_value = Scalar(0);
+      for (int p = 0; p < w.num_active; ++p) {
+        const int i = w.active_index[static_cast<std::size_t>(p)];
+        if (!(lb(i) < ub(i))) continue;  // fixed variable: its multiplier has no sign
+        const Scalar lambda = side(i) < 0 ? w.multipliers(p) : -w.multipliers(p);
+        if (lambda < worst_value) {
+          worst_value = lambda;
+          worst = p;
+        }
+      }
+      if (worst < 0) break;
+      DropActive<Scalar, Nz>(worst, w);
+    }
+  }
+  w.face_solution = w.unconstrained;
+  for (int p = 0; p < w.num_active; ++p) {
+    w.face_solution += w.multipliers(p) * data.inverse_hessian.col(w.active_index[static_cast<std::size_t>(p)]);
+  }
+  for (int p = 0; p < w.num_active; ++p) {
+    const int i = w.active_index[static_cast<std::size_t>(p)];
+    w.face_solution(i) = bound_of(i);
+  }
+
+  int pending = -1;           // bound being added, possibly over several partial steps
+  Scalar pending_weight = 0;  // its multiplier so far
+  std::int8_t pending_side = 0;
+  while (budget_left()) {
+    if (pending < 0) {
+      Scalar worst = Scalar(0);
+      for (int i = 0; i < Nz; ++i) {
+        if (side(i) != 0) continue;
+        const Scalar below = lb(i) - w.face_solution(i);
+        const Scalar above = w.face_solution(i) - ub(i);
+        const Scalar floor = Scalar(16) * eps * (Scalar(1) + std::abs(below > 0 ? lb(i) : ub(i)));
+        const Scalar violation = below > above ? below : above;
+        if (violation > floor && violation > worst) {
+          worst = violation;
+          pending = i;
+          pending_side = below > above ? std::int8_t{-1} : std::int8_t{1};
+        }
+      }
+      if (pending < 0) break;  // primal feasible: optimal
+      pending_weight = Scalar(0);
+    }
+    const int j = pending;
+    const Scalar target = pending_side < 0 ? lb(j) : ub(j);
+    const Scalar schur = PrepareColumn<Scalar, Nz>(data, j, w);
+    if (!(schur > pivot_floor * data.inverse_hessian(j, j))) break;  // numerically dependent
+    w.direction.head(w.num_active) = w.row.head(w.num_active);
+    CholeskyBackwardInPlace(w.factor, w.num_active, w.direction);  // z = M_AA⁻¹ M_Aj
+    // A unit change of w_j moves U by s (workspace.step) and U_j by the Schur complement.
+    const Scalar sigma = pending_side < 0 ? Scalar(1) : Scalar(-1);
+    const Scalar full = (target - w.face_solution(j)) * sigma / schur;  // ≥ 0
+    Scalar tau = full > Scalar(0) ? full : Scalar(0);
+    int blocking = -1;
+    for (int p = 0; p < w.num_active; ++p) {
+      const int i = w.active_index[static_cast<std::size_t>(p)];
+      if (!(lb(i) < ub(i))) continue;
+      const Scalar sign = side(i) < 0 ? Scalar(1) : Scalar(-1);
+      const Scalar lambda = sign * w.multipliers(p);
+      const Scalar rate = -sign * w.direction(p) * sigma;  // dλ_i/dτ
+      if (rate < Scalar(0)) {
+        const Scalar reach = (lambda > Scalar(0) ? lambda : Scalar(0)) / -rate;
+        if (reach < tau) {
+          tau = reach;
+          blocking = p;
+        }
+      }
+    }
+    ++iterations;
+    ++info.newton_iterations;
+    const Scalar delta = sigma * tau;
+    w.face_solution += delta * w.step;
+    w.multipliers.head(w.num_active) -= delta * w.direction.head(w.num_active);
+    pending_weight += delta;
+    if (blocking < 0) {
+      w.multipliers(w.num_active) = pending_weight;
+      AppendActive<Scalar, Nz>(j, schur, w);
+      w.state[static_cast<std::size_t>(j)] = pending_side;
+      w.face_solution(j) = target;
+      pending = -1;
+    } else {
+      const int i = w.active_index[static_cast<std::size_t>(blocking)];
+      w.face_solution(i) = bound_of(i);
+      DropActive<Scalar, Nz>(blocking, w);
+    }
+  }
+  // The steps move U_A by rounding errors only: put the active variables back on their bounds.
+  for (int p = 0; p < w.num_active; ++p) {
+    const int i = w.active_index[static_cast<std::size_t>(p)];
+    w.face_solution(i) = bound_of(i);
+  }
+  // Certify the projection (free variables can sit a rounding error outside the box; after a cap
+  // the projection is the best guess this phase has).
+  w.face_solution = w.face_solution.cwiseMax(lb).cwiseMin(ub);
+  if (!w.face_solution.allFinite()) return ActiveSetResult::kNotCertified;
+  const Scalar bound =
+      Certify<Scalar, Nz>(data, f, w.face_solution, lb, ub, settings.tolerance, w.face_gradient, w);
+  ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+  return bound <= settings.tolerance ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
+}
+
+template <typename Scalar, int Nz>
+void SafeOutput(const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub, Scalar limit,
+                Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+  for (int i = 0; i < Nz; ++i) {
+    const Scalar lo = lb(i);
+    const Scalar hi = ub(i);
+    const bool usable = std::abs(lo) <= limit && std::abs(hi) <= limit && lo <= hi;
+    solution(i) = !usable ? Scalar(0) : lo > Scalar(0) ? lo : hi < Scalar(0) ? hi : Scalar(0);
+  }
+}
+
+/// Phase 3: fast gradient from workspace.best with periodic Newton attempts.
+template <typename Scalar, int Nz>
+ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+                                const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
+                                const BoxQpSettings<Scalar>& settings, BoxQpWorkspace<Scalar, Nz>& w,
+                                SolveInfo& info) noexcept {
+  const Scalar tol = settings.tolerance;
+  const Scalar step = data.gradient_step;
+  const Scalar momentum = data.momentum;
+  const int period = settings.newton_attempt_period > 0 ? settings.newton_attempt_period : 1;
+  w.iterate = w.best;
+  w.hess_iterate.noalias() = data.hessian * w.iterate;
+  w.extrapolated = w.iterate;
+  w.hess_extrapolated = w.hess_iterate;
+  for (int k = 0; k < settings.max_gradient_iterations; ++k) {
+    w.gradient = w.hess_extrapolated + f;  // ∇q(y)
+    w.previous = w.iterate;
+    w.hess_previous = w.hess_iterate;
+    w.iterate = (w.extrapolated - step * w.gradient).cwiseMax(lb).cwiseMin(ub);
+    w.hess_iterate.noalias() = data.hessian * w.iterate;
+    ++info.gradient_iterations;
+    // Adaptive restart (O'Donoghue–Candès gradient test): drop the momentum when it points uphill.
+    const bool restart = w.gradient.dot(w.iterate - w.previous) > Scalar(0);
+    w.gradient = w.hess_iterate + f;  // ∇q(x), free thanks to the linearity of the gradient
+    const Scalar bound = ProjectedGradient<Scalar, Nz>(w.iterate, w.gradient, lb, ub, w.residual) /
+                         data.min_eigenvalue;
+    ConsiderBest<Scalar, Nz>(w.iterate, bound, w);
+    if (bound <= tol) return ActiveSetResult::kCertified;
+    if (restart) {
+      w.extrapolated = w.iterate;
+      w.hess_extrapolated = w.hess_iterate;
+    } else {
+      w.extrapolated = w.iterate + momentum * (w.iterate - w.previous);
+      w.hess_extrapolated = w.hess_iterate + momentum * (w.hess_iterate - w.hess_previous);
+    }
+    if ((k + 1) % period == 0 && info.newton_iterations < settings.max_newton_iterations) {
+      // Moré–Toraldo: the gradient iterate identifies a face; Newton finishes on it.
+      StateFromPoint<Scalar, Nz>(w.iterate, lb, ub, w.state);
+      if (RunDualActiveSet<Scalar, Nz>(data, f, lb, ub, settings, settings.newton_attempt_iterations, w,
+                                   info) == ActiveSetResult::kCertified) {
+        return ActiveSetResult::kCertified;
+      }
+      // If the attempt produced a better point than the gradient iterate, restart from it.
+      if (w.best_bound < bound) {
+        w.iterate = w.best;
+        w.hess_iterate.noalias() = data.hessian * w.iterate;
+        w.extrapolated = w.iterate;
+        w.hess_extrapolated = w.hess_iterate;
+      }
+    }
+  }
+  return ActiveSetResult::kNotCertified;
+}
+
+}  // namespace detail
+
+/// Solves min ½UᵀHU + fᵀU s.t. lb ≤ U ≤ ub.
+///
+/// @param data        H, M = H⁻¹ and eigenvalue bounds (see BoxQpData).
+/// @param linear      f (dim Nz).
+/// @param lower       lb (dim Nz), finite, lower ≤ upper; lb_i = ub_i fixes U_i.
+/// @param upper       ub (dim Nz).
+/// @param warm_start  nullptr, or a guess of U* (dim Nz), e.g. the previous solution shifted by one
+///                    stage; only its active set (entries at or beyond a bound) is used, and only
+///                    when −M f is not already feasible.
+/// @param settings    caps and tolerance (BoxQpSettings).
+/// @param workspace   caller-owned scratch; one per concurrent solve.
+/// @param solution    output U (dim Nz); may be the same object as *warm_start.
+/// @return status, iteration counts and the certified error bound. The output is finite and
+///         within [lb, ub] for every status: on kMaxIterations it is the feasible point with the
+///         smallest bound seen (bound in SolveInfo::optimality); on kInvalidInput it is the
+///         projection of 0 onto the box (components with unusable bounds are 0).
+template <typename Scalar, int Nz>
+[[nodiscard]] SolveInfo SolveBoxQp(const BoxQpData<Scalar, Nz>& data,
+                                   const Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>& linear,
+                                   const Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>& lower,
+                                   const Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>& upper,
+                                   const Eigen::Matrix<Scalar, Nz, 1>* warm_start,
+                                   const BoxQpSettings<Scalar>& settings,
+                                   BoxQpWorkspace<Scalar, Nz>& workspace,
+                                   Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+  using detail::ActiveSetResult;
+  SolveInfo info;
+  info.optimality = std::numeric_limits<double>::infinity();
+  BoxQpWorkspace<Scalar, Nz>& w = workspace;
+  const Scalar limit = settings.input_limit;
+  const Scalar tol = settings.tolerance;
+
+  const bool valid =
+      limit > Scalar(0) && tol > Scalar(0) && data.min_eigenvalue > Scalar(0) &&
+      data.max_eigenvalue >= data.min_eigenvalue && data.gradient_step > Scalar(0) &&
+      data.momentum >= Scalar(0) && data.momentum < Scalar(1) &&
+      detail::WithinLimit<Scalar, Nz>(linear, limit) && detail::WithinLimit<Scalar, Nz>(lower, limit) &&
+      detail::WithinLimit<Scalar, Nz>(upper, limit) && (lower.array() <= upper.array()).all() &&
+      (warm_start == nullptr || detail::WithinLimit<Scalar, Nz>(*warm_start, limit));
+  if (!valid) {
+    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
+    return info;
+  }
+  // The warm start is read before `solution` is written (they may alias).
+  if (warm_start != nullptr) detail::StateFromPoint<Scalar, Nz>(*warm_start, lower, upper, w.state);
+
+  // Phase 1: the unconstrained minimiser.
+  w.unconstrained.noalias() = data.inverse_hessian * linear;
+  w.unconstrained = -w.unconstrained;
+  if (!w.unconstrained.allFinite()) {  // only possible with corrupt data (H, M)
+    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
+    return info;
+  }
+  w.best_bound = std::numeric_limits<Scalar>::infinity();
+  ActiveSetResult result = ActiveSetResult::kNotCertified;
+  const bool inside = (w.unconstrained.array() >= lower.array()).all() &&
+                      (w.unconstrained.array() <= upper.array()).all();
+  if (inside) {
+    w.face_solution = w.unconstrained;
+    Scalar bound = detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol,
+                                               w.face_gradient, w);
+    detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    // Newton correction U ← U − M v (M v is in scratch whenever the cheap bound failed).
+    for (int r = 0; r < settings.max_refinements && bound > tol && w.residual_product_valid &&
+                    info.newton_iterations < settings.max_newton_iterations;
+         ++r) {
+      w.face_solution -= w.scratch;
+      if (!((w.face_solution.array() >= lower.array()).all() &&
+            (w.face_solution.array() <= upper.array()).all())) {
+        break;
+      }
+      ++info.newton_iterations;
+      bound = detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol,
+                                          w.face_gradient, w);
+      detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    }
+    result = w.best_bound <= tol ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
+  } else {
+    // Phase 2: dual active set from the warm start's active set, else from U_unc (empty set).
+    if (warm_start == nullptr) {
+      w.state.fill(0);
+    }
+    result = detail::RunDualActiveSet<Scalar, Nz>(data, linear, lower, upper, settings,
+                                                  settings.max_newton_iterations, w, info);
+  }
+  if (result != ActiveSetResult::kCertified && w.best_bound < std::numeric_limits<Scalar>::infinity()) {
+    result = detail::RunFastGradient<Scalar, Nz>(data, linear, lower, upper, settings, w, info);
+  }
+  if (!(w.best_bound < std::numeric_limits<Scalar>::infinity()) || !w.best.allFinite()) {
+    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);  // corrupt data: no finite iterate
+    return info;
+  }
+  solution = w.best.cwiseMax(lower).cwiseMin(upper);
+  info.optimality = static_cast<double>(w.best_bound);
+  info.status = result == ActiveSetResult::kCertified ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
+  return info;
+}
+
+}  // namespace holdfast::runtime

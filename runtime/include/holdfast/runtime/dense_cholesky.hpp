@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// Updatable Cholesky factor A = RᵀR (R upper triangular, the leading `size`×`size` block of a
+/// fixed-capacity column-major matrix): solves, append a row/column, delete a row/column.
+/// No heap, no temporaries: every inner operation is a dot product or an axpy over contiguous
+/// column segments, so it vectorises and never needs Eigen's stack/heap scratch buffers.
+///
+/// Flops: 2·size² per solve, O(size) per append (given R⁻ᵀc), O(size²) per delete.
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace holdfast::runtime {
+
+/// Solves Rᵀ y = b in place (row-oriented: dot products of contiguous columns).
+template <typename Scalar, int Capacity>
+void CholeskyForwardInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
+                            Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+  for (int j = 0; j < size; ++j) b(j) = (b(j) - r.col(j).head(j).dot(b.head(j))) / r(j, j);
+}
+
+/// Solves R x = y in place (column-oriented: axpys of contiguous columns).
+template <typename Scalar, int Capacity>
+void CholeskyBackwardInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
+                             Eigen::Matrix<Scalar, Capacity, 1>& y) noexcept {
+  for (int j = size - 1; j >= 0; --j) {
+    y(j) /= r(j, j);
+    const Scalar xj = y(j);
+    y.head(j) -= xj * r.col(j).head(j);
+  }
+}
+
+/// Grows the factor of A (size×size) to that of [A c; cᵀ d] given row = R⁻ᵀc (from
+/// CholeskyForwardInPlace) and schur = d − ‖row‖² > 0. O(size). Requires size < Capacity.
+template <typename Scalar, int Capacity>
+void CholeskyAppendInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
+                           const Eigen::Matrix<Scalar, Capacity, 1>& row, Scalar schur) noexcept {
+  using std::sqrt;
+  r.col(size).head(size) = row.head(size);
+  r(size, size) = sqrt(schur);
+}
+
+/// Solves RᵀR x = b in place (b becomes x).
+template <typename Scalar, int Capacity>
+void CholeskySolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
+                          Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+  CholeskyForwardInPlace(r, size, b);
+  CholeskyBackwardInPlace(r, size, b);
+}
+
+/// Removes row and column k of A from its factor (size×size → (size−1)×(size−1)) with Givens
+/// rotations: O(size²) instead of a refactorisation. The same rotations are applied to the
+/// columns of `basis` (any matrix B with ≥ size columns; B ← B Gᵀ), which keeps a companion
+/// matrix such as P = C R⁻¹ consistent: afterwards its first size−1 columns are C' R'⁻¹.
+template <typename Scalar, int Capacity, typename Basis>
+void CholeskyDeleteInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size, int k,
+                           Basis& basis) noexcept {
+  using std::sqrt;
+  for (int col = k; col + 1 < size; ++col) r.col(col).head(col + 2) = r.col(col + 1).head(col + 2);
+  // Columns k … size−2 are now upper Hessenberg; rotate rows (p, p+1) to clear r(p+1, p).
+  for (int p = k; p + 1 < size; ++p) {
+    const Scalar a = r(p, p);
+    const Scalar b = r(p + 1, p);
+    const Scalar norm = sqrt(a * a + b * b);
+    const Scalar c = a / norm;
+    const Scalar s = b / norm;
+    r(p, p) = norm;
+    r(p + 1, p) = Scalar(0);
+    for (int col = p + 1; col + 1 < size; ++col) {
+      const Scalar x = r(p, col);
+      const Scalar y = r(p + 1, col);
+      r(p, col) = c * x + s * y;
+      r(p + 1, col) = c * y - s * x;
+    }
+    for (int i = 0; i < basis.rows(); ++i) {
+      const Scalar x = basis(i, p);
+      const Scalar y = basis(i, p + 1);
+      basis(i, p) = c * x + s * y;
+      basis(i, p + 1) = c * y - s * x;
+    }
+  }
+}
+
+}  // namespace holdfast::runtime

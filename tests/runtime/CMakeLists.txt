@@ -1,0 +1,13 @@
+# Runtime (onboard solver) tests: one executable, every TEST_CASE registered with CTest.
+holdfast_add_test(holdfast_runtime_tests
+  SOURCES box_qp_test.cpp qp_instances_test.cpp invalid_input_test.cpp no_allocation_test.cpp
+          dense_cholesky_test.cpp
+  LIBS holdfast::runtime)
+
+# The onboard rules as a compile check: the runtime headers must build without exceptions and RTTI,
+# with warnings as errors, for both scalars (embedded_compile_check.cpp instantiates them).
+add_library(holdfast_runtime_embedded_check OBJECT embedded_compile_check.cpp)
+target_link_libraries(holdfast_runtime_embedded_check PRIVATE holdfast::runtime holdfast::warnings)
+target_compile_options(holdfast_runtime_embedded_check PRIVATE
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions;-fno-rtti;-Werror;-Wconversion>")
+add_dependencies(holdfast_runtime_tests holdfast_runtime_embedded_check)

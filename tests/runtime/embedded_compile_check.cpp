@@ -1,0 +1,39 @@
+// Compiled with -fno-exceptions -fno-rtti -Werror (tests/runtime/CMakeLists.txt); never run.
+// Instantiates the whole solver for both scalars and an odd size, as firmware would.
+#include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/status.hpp"
+
+namespace holdfast::runtime {
+
+template <typename Scalar, int Nz>
+SolveInfo InstantiateSolver(const Scalar* hessian, const Scalar* inverse_hessian,
+                            const Eigen::Matrix<Scalar, Nz, 1>& linear,
+                            const Eigen::Matrix<Scalar, Nz, 1>& lower,
+                            const Eigen::Matrix<Scalar, Nz, 1>& upper,
+                            BoxQpWorkspace<Scalar, Nz>& workspace,
+                            Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+  const auto data = MakeBoxQpData<Scalar, Nz>(hessian, inverse_hessian, Scalar(1e-3), Scalar(1));
+  const BoxQpSettings<Scalar> settings;
+  return SolveBoxQp<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+}
+
+template SolveInfo InstantiateSolver<double, 60>(const double*, const double*,
+                                                 const Eigen::Matrix<double, 60, 1>&,
+                                                 const Eigen::Matrix<double, 60, 1>&,
+                                                 const Eigen::Matrix<double, 60, 1>&,
+                                                 BoxQpWorkspace<double, 60>&,
+                                                 Eigen::Matrix<double, 60, 1>&) noexcept;
+template SolveInfo InstantiateSolver<float, 60>(const float*, const float*,
+                                                const Eigen::Matrix<float, 60, 1>&,
+                                                const Eigen::Matrix<float, 60, 1>&,
+                                                const Eigen::Matrix<float, 60, 1>&,
+                                                BoxQpWorkspace<float, 60>&,
+                                                Eigen::Matrix<float, 60, 1>&) noexcept;
+template SolveInfo InstantiateSolver<float, 7>(const float*, const float*,
+                                               const Eigen::Matrix<float, 7, 1>&,
+                                               const Eigen::Matrix<float, 7, 1>&,
+                                               const Eigen::Matrix<float, 7, 1>&,
+                                               BoxQpWorkspace<float, 7>&,
+                                               Eigen::Matrix<float, 7, 1>&) noexcept;
+
+}  // namespace holdfast::runtime

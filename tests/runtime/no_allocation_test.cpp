@@ -1,0 +1,137 @@
+// No heap allocation inside SolveBoxQp: this executable replaces the global operator new/delete
+// (all forms) and the C allocation functions (glibc, forwarding to __libc_*), counting every call.
+// Eigen allocates through std::malloc / posix_memalign, the standard library through operator new.
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <random>
+
+#include <doctest/doctest.h>
+
+#include "../../bench/qp_instances.hpp"
+#include "holdfast/runtime/box_qp.hpp"
+#include "random_box_qp.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(ptr, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, size);
+  return *out != nullptr ? 0 : 12;  // ENOMEM
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+}
+#define HOLDFAST_COUNTS_MALLOC 1
+#else
+#define HOLDFAST_COUNTS_MALLOC 0
+#endif
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size > 0 ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size > 0 ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  void* p = nullptr;
+  const std::size_t a = static_cast<std::size_t>(alignment) < sizeof(void*) ? sizeof(void*) : static_cast<std::size_t>(alignment);
+  if (posix_memalign(&p, a, size > 0 ? size : 1) == 0) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) { return operator new(size, alignment); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace holdfast::runtime {
+namespace {
+
+TEST_CASE("allocation counter: sees operator new and malloc") {
+  const long before = g_allocations.load();
+  auto p = std::make_unique<int>(1);
+  CHECK(g_allocations.load() == before + 1 + HOLDFAST_COUNTS_MALLOC);  // new → malloc
+  void* raw = std::malloc(16);
+  CHECK(g_allocations.load() >= before + 2);
+  std::free(raw);
+}
+
+template <typename Scalar>
+void CheckNoAllocation(const qp_data::QpInstance& qp, const qp_data::QpOffline& off,
+                       BoxQpSettings<Scalar> settings) {
+  using Vector = Eigen::Matrix<Scalar, 60, 1>;
+  using Matrix = Eigen::Matrix<Scalar, 60, 60>;
+  const auto h = std::make_unique<Matrix>(off.hessian.cast<Scalar>());
+  const auto m = std::make_unique<Matrix>(off.inverse_hessian.cast<Scalar>());
+  const auto data = MakeBoxQpData<Scalar, 60>(h->data(), m->data(), Scalar(off.min_eigenvalue * 0.99),
+                                              Scalar(off.max_eigenvalue * 1.01));
+  auto workspace = std::make_unique<BoxQpWorkspace<Scalar, 60>>();
+  const Vector f = qp.linear.cast<Scalar>(), lb = qp.lower.cast<Scalar>(), ub = qp.upper.cast<Scalar>();
+  Vector warm = qp.solution.cast<Scalar>();
+  warm.head(54) = warm.tail(54).eval();
+  Vector u;
+  const long before = g_allocations.load();
+  const SolveInfo cold = SolveBoxQp<Scalar, 60>(data, f, lb, ub, nullptr, settings, *workspace, u);
+  const SolveInfo shifted = SolveBoxQp<Scalar, 60>(data, f, lb, ub, &warm, settings, *workspace, u);
+  const long after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(cold.status != SolveStatus::kInvalidInput);
+  CHECK(shifted.status != SolveStatus::kInvalidInput);
+}
+
+TEST_CASE("SolveBoxQp: no heap allocation in any phase, double and float") {
+  const auto all = qp_data::LoadAllQpInstances(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp");
+  REQUIRE(all.size() == 50);
+  const auto off = qp_data::ComputeOffline(all.front().hessian);
+  BoxQpSettings<double> forced;  // Phase 3 with Newton attempts
+  forced.max_newton_iterations = 40;
+  forced.newton_attempt_period = 5;
+  BoxQpSettings<double> gradient_only;
+  gradient_only.max_newton_iterations = 0;
+  for (const auto& qp : all) {
+    if (qp.name != "pitch_c100_t09.20" && qp.name != "stress_t00.00" && qp.name != "stress_t01.80") continue;
+    CAPTURE(qp.name);
+    CheckNoAllocation<double>(qp, off, BoxQpSettings<double>{});
+    CheckNoAllocation<double>(qp, off, forced);
+    CheckNoAllocation<double>(qp, off, gradient_only);
+    CheckNoAllocation<float>(qp, off, BoxQpSettings<float>{});
+  }
+}
+
+}  // namespace
+}  // namespace holdfast::runtime
