@@ -153,15 +153,15 @@ MaxVelocity RunMaxVelocity(Motion motion) {
 
 PitchRateRange RunPitchRateRange() {
   const Trajectory run = Simulate(State::Zero(), MaxThrust(Motion::kPitch), 20.0);
+  const auto rate = [&run](std::size_t k) { return run[k].state(Model::kPitchRate); };
   std::size_t first_peak = 1;
-  while (first_peak + 1 < run.size() && !(run[first_peak].state(Model::kPitchRate) > run[first_peak - 1].state(Model::kPitchRate) &&
-                                           run[first_peak].state(Model::kPitchRate) >= run[first_peak + 1].state(Model::kPitchRate))) {
+  while (first_peak + 1 < run.size() && !(rate(first_peak) > rate(first_peak - 1) && rate(first_peak) >= rate(first_peak + 1))) {
     ++first_peak;
   }
   PitchRateRange range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (std::size_t k = first_peak; k < run.size(); ++k) {
-    range.minimum = std::min(range.minimum, run[k].state(Model::kPitchRate));
-    range.maximum = std::max(range.maximum, run[k].state(Model::kPitchRate));
+    range.minimum = std::min(range.minimum, rate(k));
+    range.maximum = std::max(range.maximum, rate(k));
   }
   return range;
 }
