@@ -75,7 +75,8 @@ constexpr Scalar DefaultBoxQpTolerance() noexcept {
   return sizeof(Scalar) >= sizeof(double) ? Scalar(1e-6) : Scalar(2e-1);
 }
 
-/// Solver settings. The defaults bound the worst case at ≈ 700 Nz×Nz mat-vecs (docs/solver.md §5).
+/// Solver settings. With the defaults the worst case is ≤ 750 Nz×Nz mat-vec equivalents for
+/// Nz = 60 (formula and measurement: docs/solver.md §5).
 template <typename Scalar>
 struct BoxQpSettings {
   /// Stop when the certified bound on ‖U − U*‖₂ is at most this [input units]; > 0.
@@ -86,9 +87,9 @@ struct BoxQpSettings {
   /// also counts one and costs at most Nz³/3.
   int max_newton_iterations = 120;
   /// Cap on fast-gradient iterations (one Nz×Nz mat-vec each), ≥ 0.
-  int max_gradient_iterations = 400;
+  int max_gradient_iterations = 300;
   /// Fast-gradient iterations between two Newton attempts on the identified face, ≥ 1.
-  int newton_attempt_period = 50;
+  int newton_attempt_period = 100;
   /// Active-set iterations per Newton attempt from a gradient iterate, ≥ 1.
   int newton_attempt_iterations = 30;
   /// Newton corrections U ← U − M v after Phase 1 when the bound misses the tolerance, ≥ 0.
@@ -147,19 +148,12 @@ template <typename Scalar, int Nz>
 Scalar ProjectedGradient(const Eigen::Matrix<Scalar, Nz, 1>& u, const Eigen::Matrix<Scalar, Nz, 1>& g,
                          const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
                          Eigen::Matrix<Scalar, Nz, 1>& v) noexcept {
-  for (int i = 0; i < Nz; ++i) {
-    const bool at_lower = u(i) <= lb(i);
-    const bool at_upper = u(i) >= ub(i);
-    Scalar vi = g(i);
-    if (at_lower && at_upper) {
-      vi = Scalar(0);
-    } else if (at_lower) {
-      vi = vi < Scalar(0) ? vi : Scalar(0);
-    } else if (at_upper) {
-      vi = vi > Scalar(0) ? vi : Scalar(0);
-    }
-    v(i) = vi;
-  }
+  // Branch-free (vectorised) form of: fixed → 0; at lb → min(g, 0); at ub → max(g, 0); else g.
+  const auto at_lower = u.array() <= lb.array();
+  const auto at_upper = u.array() >= ub.array();
+  const auto zero = Eigen::Array<Scalar, Nz, 1>::Zero();
+  v.array() = at_lower.select(at_upper.select(zero, g.array().min(Scalar(0))),
+                              at_upper.select(g.array().max(Scalar(0)), g.array()));
   return v.norm();
 }
 
@@ -232,12 +226,11 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 /// workspace.step (a axpys of length Nz). Returns the Schur complement M_jj − ‖r‖² = s_j.
 template <typename Scalar, int Nz>
 Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const int a = w.num_active;
+  w.row.head(a) = w.basis.row(j).head(a).transpose();
   w.step = data.inverse_hessian.col(j);
-  for (int p = 0; p < w.num_active; ++p) {
-    const Scalar rp = w.basis(j, p);
-    w.row(p) = rp;
-    w.step -= rp * w.basis.col(p);
-  }
+  // Column-major gemv on contiguous operands: Eigen runs it in place (no scratch buffer).
+  w.step.noalias() -= w.basis.leftCols(a) * w.row.head(a);
   return data.inverse_hessian(j, j) - w.row.head(w.num_active).squaredNorm();
 }
 
@@ -272,6 +265,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   const auto budget_left = [&]() {
     return iterations < max_iterations && info.newton_iterations < settings.max_newton_iterations;
   };
+  if (!budget_left()) return ActiveSetResult::kNotCertified;
 
   // Factor M_AA for the starting set by successive appends (a³/3 flops in total).
   w.num_active = 0;
@@ -548,6 +542,14 @@ template <typename Scalar, int Nz>
     }
     result = detail::RunDualActiveSet<Scalar, Nz>(data, linear, lower, upper, settings,
                                                   settings.max_newton_iterations, w, info);
+  }
+  if (result != ActiveSetResult::kCertified && !(w.best_bound < std::numeric_limits<Scalar>::infinity())) {
+    // Phase 2 did not run (Newton cap 0) or broke down: start Phase 3 from a certified projection.
+    w.face_solution = (warm_start != nullptr ? *warm_start : w.unconstrained).cwiseMax(lower).cwiseMin(upper);
+    const Scalar bound =
+        detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol, w.face_gradient, w);
+    detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    if (w.best_bound <= tol) result = ActiveSetResult::kCertified;
   }
   if (result != ActiveSetResult::kCertified && w.best_bound < std::numeric_limits<Scalar>::infinity()) {
     result = detail::RunFastGradient<Scalar, Nz>(data, linear, lower, upper, settings, w, info);

@@ -18,6 +18,12 @@
 ///   StepInfo::optimality bounds its distance to the optimum. Safe to apply.
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
 ///   solver's active set; MpcReset() forgets it.
+/// - Offset-free controllers (Nd > 0) first run the generated steady-state Kalman filter,
+///     x⁻ = A x̂ + B δu_prev + W_p w_prev + W_d d̂ + e,  ε = (x_measured − x_p) − x⁻,
+///     x̂ = x⁻ + L_x ε,  d̂ = d̂ + L_d ε,
+///   where δu_prev is the thrust this step returned last time (minus trim) and w_prev the first
+///   column of last time's preview, then solve with x̂ and f += Fd d̂. The first step after
+///   MpcReset() starts from x̂ = x_measured − x_p, d̂ = 0.
 
 #include <limits>
 
@@ -36,13 +42,14 @@ using StepInfo = SolveInfo;
 inline constexpr double kSignalLimit = 1e6;
 
 /// The constant data of a generated controller: views over its constexpr arrays (row-major).
-template <typename Scalar_, int Nx, int Nu, int Np, int N>
+template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0>
 struct MpcProblem {
   using Scalar = Scalar_;
   static constexpr int kNumStates = Nx;
   static constexpr int kNumInputs = Nu;
   static constexpr int kNumPreviewed = Np;
   static constexpr int kHorizon = N;
+  static constexpr int kNumEstimated = Nd;  ///< offset-free disturbance states (0: plain MPC)
   static constexpr int kNumDecisionVariables = Nu * N;
   using StateVector = Eigen::Matrix<Scalar, Nx, 1>;
   using InputVector = Eigen::Matrix<Scalar, Nu, 1>;
@@ -56,6 +63,12 @@ struct MpcProblem {
     DecisionVector solution;       ///< U* of the last step
     DecisionVector warm_start;     ///< shifted previous solution
     bool has_solution = false;     ///< whether `solution` may seed the next step
+    // Offset-free state (unused when Nd = 0).
+    StateVector state_estimate = StateVector::Zero();                                    ///< x̂ − x_p
+    Eigen::Matrix<Scalar, Nd, 1> disturbance_estimate = Eigen::Matrix<Scalar, Nd, 1>::Zero();  ///< d̂
+    InputVector previous_input = InputVector::Zero();                                   ///< δu of the last step
+    Eigen::Matrix<Scalar, Np, 1> previous_preview = Eigen::Matrix<Scalar, Np, 1>::Zero();  ///< w of the last step
+    bool has_estimate = false;
   };
 
   const Scalar* operating_state = nullptr;   ///< x_p (Nx)
@@ -70,6 +83,15 @@ struct MpcProblem {
   const Scalar* reference_map = nullptr;     ///< Fr (Nu·N × Nx)
   const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
   const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
+  // Offset-free data (nullptr when Nd = 0).
+  const Scalar* disturbance_map = nullptr;   ///< Fd (Nu·N × Nd)
+  const Scalar* observer_state = nullptr;    ///< A (Nx × Nx)
+  const Scalar* observer_input = nullptr;    ///< B (Nx × Nu)
+  const Scalar* observer_preview = nullptr;  ///< W_p (Nx × Np)
+  const Scalar* observer_disturbance = nullptr;  ///< W_d (Nx × Nd)
+  const Scalar* observer_affine = nullptr;   ///< e (Nx)
+  const Scalar* observer_state_gain = nullptr;   ///< L_x (Nx × Nx)
+  const Scalar* observer_disturbance_gain = nullptr;  ///< L_d (Nd × Nx)
   Scalar eigenvalue_min = Scalar(0);         ///< lower bound on λ_min(H)
   Scalar eigenvalue_max = Scalar(0);         ///< upper bound on λ_max(H)
   int max_newton_iterations = 0;
@@ -103,17 +125,18 @@ void SafeThrust(const Problem& p, typename Problem::InputVector& thrust) noexcep
 template <typename Workspace>
 void MpcReset(Workspace& workspace) noexcept {
   workspace.has_solution = false;
+  workspace.has_estimate = false;
 }
 
 /// One controller sample (see the file comment for the contract).
-template <typename Scalar, int Nx, int Nu, int Np, int N>
-[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N>& p,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::StateVector& x_measured,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::StateVector& x_reference,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N>::PreviewMatrix& preview,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N>::Workspace& w,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N>::InputVector& thrust) noexcept {
-  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N>;
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
+[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
   constexpr int Nz = Problem::kNumDecisionVariables;
   constexpr int kRowMajor = Eigen::RowMajor;
   using StateMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nx, Nx == 1 ? Eigen::ColMajor : kRowMajor>>;
@@ -125,6 +148,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N>
       !detail::WithinSignalLimit(preview)) {
     detail::SafeThrust(p, thrust);
     w.has_solution = false;
+    w.has_estimate = false;
     StepInfo info;
     info.status = SolveStatus::kInvalidInput;
     info.optimality = std::numeric_limits<double>::infinity();
@@ -132,7 +156,33 @@ template <typename Scalar, int Nx, int Nu, int Np, int N>
   }
 
   const StateVectorMap x_p(p.operating_state);
-  w.linear.noalias() = StateMap(p.state_map) * (x_measured - x_p);
+  typename Problem::StateVector deviation = x_measured - x_p;
+  if constexpr (Nd > 0) {
+    using SquareMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nx, Nx == 1 ? Eigen::ColMajor : kRowMajor>>;
+    using InputMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nu, Nu == 1 ? Eigen::ColMajor : kRowMajor>>;
+    using EstimateMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
+    using GainMap = Eigen::Map<const Eigen::Matrix<Scalar, Nd, Nx, kRowMajor>>;
+    if (w.has_estimate) {
+      typename Problem::StateVector prior = SquareMap(p.observer_state) * w.state_estimate;
+      prior.noalias() += InputMap(p.observer_input) * w.previous_input;
+      if constexpr (Np > 0) {
+        using PreviewInputMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Np, Np == 1 ? Eigen::ColMajor : kRowMajor>>;
+        prior.noalias() += PreviewInputMap(p.observer_preview) * w.previous_preview;
+      }
+      prior.noalias() += EstimateMap(p.observer_disturbance) * w.disturbance_estimate;
+      prior += StateVectorMap(p.observer_affine);
+      const typename Problem::StateVector innovation = deviation - prior;
+      w.state_estimate = prior;
+      w.state_estimate.noalias() += SquareMap(p.observer_state_gain) * innovation;
+      w.disturbance_estimate.noalias() += GainMap(p.observer_disturbance_gain) * innovation;
+    } else {
+      w.state_estimate = deviation;
+      w.disturbance_estimate.setZero();
+      w.has_estimate = true;
+    }
+    deviation = w.state_estimate;
+  }
+  w.linear.noalias() = StateMap(p.state_map) * deviation;
   w.linear.noalias() += StateMap(p.reference_map) * (x_reference - x_p);
   if constexpr (Np > 0) {
     using PreviewMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Np * N, kRowMajor>>;
@@ -140,6 +190,10 @@ template <typename Scalar, int Nx, int Nu, int Np, int N>
     w.linear.noalias() += PreviewMap(p.preview_map) * PreviewVector(preview.data());
   }
   w.linear += DecisionMap(p.constant_term);
+  if constexpr (Nd > 0) {
+    using DisturbanceMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
+    w.linear.noalias() += DisturbanceMap(p.disturbance_map) * w.disturbance_estimate;
+  }
 
   const DecisionVector* warm = nullptr;
   if (w.has_solution) {
@@ -159,6 +213,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N>
   if (info.status == SolveStatus::kInvalidInput) {
     detail::SafeThrust(p, thrust);
     w.has_solution = false;
+    w.has_estimate = false;
     return info;
   }
   w.has_solution = true;
@@ -166,6 +221,10 @@ template <typename Scalar, int Nx, int Nu, int Np, int N>
     // Clamp: F_trim + lb can round one ulp past the absolute bound.
     const Scalar value = p.trim_input[i] + w.solution(i);
     thrust(i) = value < p.input_lower[i] ? p.input_lower[i] : (value > p.input_upper[i] ? p.input_upper[i] : value);
+  }
+  if constexpr (Nd > 0) {
+    for (int i = 0; i < Nu; ++i) w.previous_input(i) = thrust(i) - p.trim_input[i];
+    if constexpr (Np > 0) w.previous_preview = preview.col(0);
   }
   return info;
 }
