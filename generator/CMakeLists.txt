@@ -6,6 +6,7 @@ add_library(holdfast_generator STATIC
   src/emit.cpp
   src/generate.cpp
   src/model_adapter.cpp
+  src/offset_free.cpp
   src/riccati.cpp
   src/sha256.cpp
   src/spec.cpp

@@ -18,13 +18,14 @@ std::string RunSpec::ControllerName() const {
     case ControllerKind::kOpenLoop: return "open_loop";
     case ControllerKind::kPilim: return "pilim";
     case ControllerKind::kMpc: return "mpc";
+    case ControllerKind::kMpcOffsetFree: return "mpc_offset_free";
   }
   return "unknown";
 }
 
 std::string RunSpec::Id() const {
   std::string id = scenario.name + "_" + ControllerName();
-  if (controller == ControllerKind::kMpc) id += fmt::format("_c{:03d}", static_cast<int>(std::lround(certainty * 100.0)));
+  if (controller == ControllerKind::kMpc || controller == ControllerKind::kMpcOffsetFree) id += fmt::format("_c{:03d}", static_cast<int>(std::lround(certainty * 100.0)));
   return id;
 }
 
@@ -35,6 +36,7 @@ RunResult RunClosedLoop(const RunSpec& spec) {
     case ControllerKind::kOpenLoop: controller = MakeOpenLoop(); break;
     case ControllerKind::kPilim: controller = MakePilim(s); break;
     case ControllerKind::kMpc: controller = MakeMpc(s, spec.certainty); break;
+    case ControllerKind::kMpcOffsetFree: controller = MakeOffsetFreeMpc(s, spec.certainty); break;
   }
   const models::Simulator<Model> plant(Model{}, s.plant_step);
   const auto disturbance = [&s](double t) { return Model::Disturbance<double>(s.Disturbance(t)); };

@@ -12,7 +12,7 @@
 
 namespace holdfast::validation {
 
-enum class ControllerKind { kOpenLoop, kPilim, kMpc };
+enum class ControllerKind { kOpenLoop, kPilim, kMpc, kMpcOffsetFree };
 
 struct RunSpec {
   Scenario scenario;

@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 
 #include "koch2017/koch2017.hpp"
+#include "koch2017_offset_free/koch2017_offset_free.hpp"
 
 namespace holdfast::validation {
 namespace {
@@ -88,31 +89,55 @@ class Pilim final : public Controller {
   Vector6 integral_ = Vector6::Zero();
 };
 
+/// The generated controllers share one API; these adapters name them.
+struct PlainMpc {
+  using Workspace = generated::koch2017::Workspace;
+  using PreviewMatrix = generated::koch2017::PreviewMatrix;
+  static constexpr const char* kName = "mpc";
+  static constexpr int kHorizon = generated::koch2017::kHorizon;
+  static constexpr double kSampleTime = generated::koch2017::kSampleTime;
+  static runtime::StepInfo Step(const State& x, const State& r, const PreviewMatrix& p, Workspace& w, Thrust& u) {
+    return generated::koch2017::Step(x, r, p, w, u);
+  }
+  static void Reset(Workspace& w) { generated::koch2017::Reset(w); }
+};
+
+struct OffsetFreeMpc {
+  using Workspace = generated::koch2017_offset_free::Workspace;
+  using PreviewMatrix = generated::koch2017_offset_free::PreviewMatrix;
+  static constexpr const char* kName = "mpc_offset_free";
+  static constexpr int kHorizon = generated::koch2017_offset_free::kHorizon;
+  static constexpr double kSampleTime = generated::koch2017_offset_free::kSampleTime;
+  static runtime::StepInfo Step(const State& x, const State& r, const PreviewMatrix& p, Workspace& w, Thrust& u) {
+    return generated::koch2017_offset_free::Step(x, r, p, w, u);
+  }
+  static void Reset(Workspace& w) { generated::koch2017_offset_free::Reset(w); }
+};
+
+template <typename Api>
 class Mpc final : public Controller {
  public:
   Mpc(const Scenario& scenario, double certainty)
-      : scenario_(scenario), certainty_(certainty),
-        steps_per_sample_(std::lround(generated::koch2017::kSampleTime / scenario.plant_step)),
-        workspace_(std::make_unique<generated::koch2017::Workspace>()) {
-    generated::koch2017::Reset(*workspace_);
+      : scenario_(scenario), certainty_(certainty), steps_per_sample_(std::lround(Api::kSampleTime / scenario.plant_step)),
+        workspace_(std::make_unique<typename Api::Workspace>()) {
+    Api::Reset(*workspace_);
   }
 
-  std::string name() const override { return "mpc"; }
+  std::string name() const override { return Api::kName; }
 
   Thrust Compute(long step, double, const State& x) override {
-    namespace ctl = generated::koch2017;
     if (step % steps_per_sample_ == 0) {
       const long k = step / steps_per_sample_;
-      ctl::PreviewMatrix preview;
-      for (int j = 0; j < ctl::kHorizon; ++j) {
+      typename Api::PreviewMatrix preview;
+      for (int j = 0; j < Api::kHorizon; ++j) {
         // Eq. (4.1): c·w((k + j) Ts), held over prediction step j.
-        preview.col(j) = certainty_ * scenario_.Disturbance(static_cast<double>(k + j) * ctl::kSampleTime);
+        preview.col(j) = certainty_ * scenario_.Disturbance(static_cast<double>(k + j) * Api::kSampleTime);
       }
-      const ctl::StateVector reference = ctl::StateVector::Zero();
+      const State reference = State::Zero();
       const auto start = std::chrono::steady_clock::now();
-      const auto info = ctl::Step(x, reference, preview, *workspace_, held_);
+      const auto info = Api::Step(x, reference, preview, *workspace_, held_);
       const auto stop = std::chrono::steady_clock::now();
-      samples_.push_back({static_cast<double>(k) * ctl::kSampleTime, static_cast<int>(info.status), info.newton_iterations,
+      samples_.push_back({static_cast<double>(k) * Api::kSampleTime, static_cast<int>(info.status), info.newton_iterations,
                           info.gradient_iterations, info.optimality,
                           std::chrono::duration<double, std::micro>(stop - start).count()});
     }
@@ -125,7 +150,7 @@ class Mpc final : public Controller {
   Scenario scenario_;
   double certainty_;
   long steps_per_sample_;
-  std::unique_ptr<generated::koch2017::Workspace> workspace_;
+  std::unique_ptr<typename Api::Workspace> workspace_;
   Thrust held_ = TrimThrust();
   std::vector<SampleRecord> samples_;
 };
@@ -135,7 +160,10 @@ class Mpc final : public Controller {
 std::unique_ptr<Controller> MakeOpenLoop() { return std::make_unique<OpenLoop>(); }
 std::unique_ptr<Controller> MakePilim(const Scenario& scenario) { return std::make_unique<Pilim>(scenario.plant_step); }
 std::unique_ptr<Controller> MakeMpc(const Scenario& scenario, double certainty) {
-  return std::make_unique<Mpc>(scenario, certainty);
+  return std::make_unique<Mpc<PlainMpc>>(scenario, certainty);
+}
+std::unique_ptr<Controller> MakeOffsetFreeMpc(const Scenario& scenario, double certainty) {
+  return std::make_unique<Mpc<OffsetFreeMpc>>(scenario, certainty);
 }
 
 }  // namespace holdfast::validation

@@ -33,7 +33,7 @@ struct SampleRecord {
 class Controller {
  public:
   virtual ~Controller() = default;
-  virtual std::string name() const = 0;  ///< summary name: open_loop | pilim | mpc
+  virtual std::string name() const = 0;  ///< summary name: open_loop | pilim | mpc | mpc_offset_free
   /// Thrust to apply from time t (index `step` of the plant loop) with the measured state x.
   virtual Thrust Compute(long step, double t, const State& x) = 0;
   /// Samples recorded so far (empty for continuous controllers).
@@ -52,5 +52,8 @@ std::unique_ptr<Controller> MakePilim(const Scenario& scenario);
 /// The generated koch2017 MPC with the preview of eq. 4.1: at sample k it sees
 /// c·w((k + j) Ts) held over prediction step j, j = 0..N−1.
 std::unique_ptr<Controller> MakeMpc(const Scenario& scenario, double certainty);
+
+/// The generated offset-free koch2017 MPC (disturbance observer + target), same preview.
+std::unique_ptr<Controller> MakeOffsetFreeMpc(const Scenario& scenario, double certainty);
 
 }  // namespace holdfast::validation

@@ -21,15 +21,15 @@ int Run(int argc, char** argv) {
   CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 controller (docs/validation.md)."};
   std::string out = "out/validation";
   std::vector<std::string> scenarios{"pitch", "surge"};
-  std::vector<std::string> controllers{"open_loop", "pilim", "mpc"};
+  std::vector<std::string> controllers{"open_loop", "pilim", "mpc", "mpc_offset_free"};
   std::vector<double> certainties{100, 99, 95, 90, 80, 70, 50, 0};
   bool no_plots = false;
   int log_every = 10;
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge")->capture_default_str()
       ->check(CLI::IsMember({"pitch", "surge"}));
-  app.add_option("--controller", controllers, "controllers: open_loop, pilim, mpc")->capture_default_str()
-      ->check(CLI::IsMember({"open_loop", "pilim", "mpc"}));
+  app.add_option("--controller", controllers, "controllers: open_loop, pilim, mpc, mpc_offset_free")->capture_default_str()
+      ->check(CLI::IsMember({"open_loop", "pilim", "mpc", "mpc_offset_free"}));
   app.add_option("--certainty", certainties, "MPC certainty factors c [%]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   app.add_option("--log-every", log_every, "plant steps (1 ms) between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", no_plots, "write CSVs only");
@@ -43,8 +43,9 @@ int Run(int argc, char** argv) {
   for (const std::string& name : scenarios) {
     const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
     for (const std::string& c : controllers) {
-      if (c == "mpc") {
-        for (double certainty : certainties) specs.push_back({scenario, ControllerKind::kMpc, certainty / 100.0, log_every});
+      if (c == "mpc" || c == "mpc_offset_free") {
+        const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
+        for (double certainty : certainties) specs.push_back({scenario, kind, certainty / 100.0, log_every});
       } else {
         specs.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every});
       }

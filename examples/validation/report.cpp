@@ -29,6 +29,7 @@ std::string ThesisFigure(const RunSpec& s) {
   switch (s.controller) {
     case ControllerKind::kOpenLoop: return pitch ? "theta > 40 deg" : "x drifts 20 m";
     case ControllerKind::kPilim: return pitch ? "theta 0.2 deg" : "x a few mm";
+    case ControllerKind::kMpcOffsetFree: return "(beyond the thesis)";
     case ControllerKind::kMpc:
       if (c == 100) return pitch ? "theta ~0.01 deg (Fig 4.6: 0.015)" : "x a few tenths of a mm";
       if (c == 80) return pitch ? "theta ~ PILIM's (Fig 4.10: 0.2)" : "x ~ PILIM's (Fig 4.21: 2.5 mm)";
@@ -42,7 +43,7 @@ std::string ThesisFigure(const RunSpec& s) {
 
 void WriteRunCsv(const std::string& path, const RunResult& run) {
   File f(path);
-  const bool mpc = run.spec.controller == ControllerKind::kMpc;
+  const bool mpc = run.spec.controller == ControllerKind::kMpc || run.spec.controller == ControllerKind::kMpcOffsetFree;
   std::fprintf(f.handle, "time_s,u,v,w,p,q,r,x,y,z,phi,theta,psi,F1,F2,F3,F4,F5,F6,w1,w2,w3,w4,w5,w6%s\n",
                mpc ? ",status,newton_iterations,gradient_iterations,optimality_N,solve_us" : "");
   for (const LogRow& row : run.rows) {
@@ -68,7 +69,7 @@ void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs
                "max_gradient_iterations\n");
   for (const RunResult& r : runs) {
     const RunMetrics& m = r.metrics;
-    const bool mpc = r.spec.controller == ControllerKind::kMpc;
+    const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
     std::fprintf(f.handle, "%s\n",
                  fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{},{},{}", r.spec.scenario.name,
                              r.spec.ControllerName(), mpc ? fmt::format("{:g}", r.spec.certainty) : "",
@@ -88,7 +89,7 @@ std::string ComparisonTable(const std::vector<RunResult>& runs) {
   out += std::string(130, '-') + "\n";
   for (const RunResult& r : runs) {
     const RunMetrics& m = r.metrics;
-    const bool mpc = r.spec.controller == ControllerKind::kMpc;
+    const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
     out += fmt::format("{:<8} {:<10} {:>5} | {:>12.4g} {:>12.4g} {:>12.4g} {:>11.4g} | {:>10} {:>9} | {}\n",
                        r.spec.scenario.name, r.spec.ControllerName(),
                        mpc ? fmt::format("{:g}", r.spec.certainty * 100) : "-", m.peak_abs_theta_deg, m.peak_abs_x_m,

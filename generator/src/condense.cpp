@@ -30,6 +30,7 @@ CondensedQp Condense(const DiscreteModel& model, const std::vector<int>& preview
   qp.num_states = nx;
   qp.num_inputs = nu;
   qp.num_previewed = np;
+  qp.terminal_weight = terminal_weight;
   qp.prediction_state = Eigen::MatrixXd::Zero(N * nx, nx);
   qp.prediction_input = Eigen::MatrixXd::Zero(N * nx, N * nu);
   qp.prediction_disturbance = Eigen::MatrixXd::Zero(N * nx, N * np);

@@ -101,7 +101,16 @@ class Emitter {
       out += fmt::format("inline constexpr const char* kPreviewedChannels[kNumPreviewed] = {{{}}};\n\n",
                          Names(g_.model.disturbances, &g_.spec.previewed_channels));
     }
-    out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon>;\n";
+    if (g_.offset_free) {
+      out += fmt::format("inline constexpr int kNumEstimated = {};     // offset-free disturbance states\n",
+                         g_.offset_free->channels.size());
+      out += "/// Disturbance channels the offset-free observer estimates (the residual the preview misses).\n";
+      out += fmt::format("inline constexpr const char* kEstimatedChannels[kNumEstimated] = {{{}}};\n\n",
+                         Names(g_.model.disturbances, &g_.offset_free->channels));
+      out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, kNumEstimated>;\n";
+    } else {
+      out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon>;\n";
+    }
     out += "using StateVector = Problem::StateVector;      ///< measured state or reference, model units\n";
     out += "using InputVector = Problem::InputVector;      ///< absolute thrust [input units]\n";
     out += "using PreviewMatrix = Problem::PreviewMatrix;  ///< column j = previewed disturbance at step j\n";
@@ -150,7 +159,25 @@ class Emitter {
     if (qp.num_previewed > 0) {
       Array(out, "kPreviewMap", qp.preview_map, "Fw = Γᵀ Q̄ Λ: f += Fw vec(preview), step-major.");
     }
-    Array(out, "kConstantTerm", qp.constant_term.transpose(), "f0 = Γᵀ Q̄ D (the affine term of the linearisation).");
+    Array(out, "kConstantTerm", qp.constant_term.transpose(),
+          g_.offset_free ? "f0 = Γᵀ Q̄ D + F_s t0 (affine term of the linearisation and of the input target)."
+                         : "f0 = Γᵀ Q̄ D (the affine term of the linearisation).");
+    if (g_.offset_free) {
+      const OffsetFreeDesign& of = *g_.offset_free;
+      Array(out, "kDisturbanceMap", qp.disturbance_map, "Fd = Γᵀ Q̄ Λ_d + F_s Td: f += Fd d̂ (offset-free).");
+      Array(out, "kObserverState", g_.discrete.state, "Observer prediction: A (discrete state matrix).");
+      Array(out, "kObserverInput", g_.discrete.input, "Observer prediction: B.");
+      if (qp.num_previewed > 0) {
+        Eigen::MatrixXd Wp(qp.num_states, qp.num_previewed);
+        for (int c = 0; c < qp.num_previewed; ++c) Wp.col(c) = g_.discrete.disturbance.col(g_.spec.previewed_channels[static_cast<size_t>(c)]);
+        Array(out, "kObserverPreview", Wp, "Observer prediction: W_p (previewed channels).");
+      }
+      Array(out, "kObserverDisturbance", of.disturbance_input, "Observer prediction: W_d (estimated channels).");
+      Array(out, "kObserverAffine", g_.discrete.affine.transpose(), "Observer prediction: e (affine term).");
+      Array(out, "kObserverStateGain", of.observer_state_gain,
+            fmt::format("Steady-state Kalman gain L_x (filter form); error dynamics spectral radius {:.6g}.", of.observer_spectral_radius));
+      Array(out, "kObserverDisturbanceGain", of.observer_disturbance_gain, "Steady-state Kalman gain L_d.");
+    }
     out += "constexpr Problem MakeProblem() {\n  Problem p{};\n";
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
@@ -159,6 +186,13 @@ class Emitter {
     out += "  p.state_map = kStateMap;\n  p.reference_map = kReferenceMap;\n";
     out += fmt::format("  p.preview_map = {};\n", qp.num_previewed > 0 ? "kPreviewMap" : "nullptr");
     out += "  p.constant_term = kConstantTerm;\n";
+    if (g_.offset_free) {
+      out += "  p.disturbance_map = kDisturbanceMap;\n  p.observer_state = kObserverState;\n";
+      out += "  p.observer_input = kObserverInput;\n";
+      out += fmt::format("  p.observer_preview = {};\n", qp.num_previewed > 0 ? "kObserverPreview" : "nullptr");
+      out += "  p.observer_disturbance = kObserverDisturbance;\n  p.observer_affine = kObserverAffine;\n";
+      out += "  p.observer_state_gain = kObserverStateGain;\n  p.observer_disturbance_gain = kObserverDisturbanceGain;\n";
+    }
     out += fmt::format("  p.eigenvalue_min = {};  // λ_min(H) rounded down by 1e-9 relative (a rigorous lower bound)\n", Number(qp.eigenvalue_min * (1.0 - 1e-9)));
     out += fmt::format("  p.eigenvalue_max = {};  // λ_max(H) rounded up by 1e-9 relative\n", Number(qp.eigenvalue_max * (1.0 + 1e-9)));
     out += fmt::format("  p.max_newton_iterations = {};\n", g_.spec.max_newton_iterations);

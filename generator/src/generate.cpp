@@ -77,6 +77,12 @@ GeneratedController Generate(const ControllerSpec& spec) {
     }
   }
   g.qp = Condense(g.discrete, spec.previewed_channels, spec.state_weight, spec.input_weight, g.terminal_weight, spec.horizon);
+  if (spec.offset_free) {
+    Eigen::MatrixXd input_matrix = g.continuous.input;
+    for (int i : spec.disabled_inputs) input_matrix.col(i).setZero();
+    g.offset_free = DesignOffsetFree(spec, g.model, g.continuous, input_matrix, g.discrete);
+    AddOffsetFreeTerms(*g.offset_free, spec, g.discrete, g.qp);
+  }
 
   std::string digest_input = fmt::format("holdfast-generate {}\nmodel {}\nspec {} bytes\n", kGeneratorVersion,
                                          g.model.name, spec.source_text.size());

@@ -247,7 +247,7 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
                                             path, e.source().begin.line, e.source().begin.column, e.description()));
   }
   SpecReader r(root, path);
-  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "solver"});
+  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "offset_free", "solver"});
 
   ControllerSpec spec;
   spec.source_path = path;
@@ -368,6 +368,39 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   if (const toml::table* preview = r.Table("preview", false)) {
     r.RejectUnknownKeys(*preview, "preview", {"channels"});
     if (const toml::node* n = preview->get("channels")) spec.previewed_channels = r.SignalList(*n, "[preview].channels", model.disturbances, "disturbance");
+  }
+
+  // [offset_free]
+  if (const toml::table* of = r.Table("offset_free", false)) {
+    r.RejectUnknownKeys(*of, "offset_free", {"channels", "state_noise", "disturbance_noise", "measurement_noise"});
+    spec.offset_free = true;
+    spec.estimated_channels.resize(static_cast<size_t>(model.num_disturbances));
+    for (int i = 0; i < model.num_disturbances; ++i) spec.estimated_channels[static_cast<size_t>(i)] = i;
+    if (const toml::node* n = of->get("channels")) {
+      spec.estimated_channels = r.SignalList(*n, "[offset_free].channels", model.disturbances, "disturbance");
+      if (spec.estimated_channels.empty()) {
+        Fail(path, "[offset_free].channels", "no channel listed", "list the disturbance channels to estimate, or drop [offset_free]");
+      }
+    }
+    std::vector<Signal> estimated;
+    for (int c : spec.estimated_channels) estimated.push_back(model.disturbances[static_cast<size_t>(c)]);
+    auto variance = [&](const char* key, const std::vector<Signal>& signals, double fallback) {
+      const toml::node* n = of->get(key);
+      Eigen::VectorXd v = n ? r.SignalVector(*n, fmt::format("[offset_free].{}", key), signals, true, 0.0, "signal")
+                            : Eigen::VectorXd::Constant(static_cast<int>(signals.size()), fallback);
+      return v;
+    };
+    spec.state_noise = variance("state_noise", model.states, 1e-8);
+    spec.disturbance_noise = variance("disturbance_noise", estimated, 1.0);
+    spec.measurement_noise = variance("measurement_noise", model.states, 1e-8);
+    if ((spec.state_noise.array() < 0.0).any()) Fail(path, "[offset_free].state_noise", "variances must be non-negative", "use values >= 0");
+    if (!(spec.disturbance_noise.array() > 0.0).all()) {
+      Fail(path, "[offset_free].disturbance_noise", "variances must be positive (a zero variance freezes the estimate)",
+           "use values > 0, e.g. 1.0");
+    }
+    if (!(spec.measurement_noise.array() > 0.0).all()) {
+      Fail(path, "[offset_free].measurement_noise", "variances must be positive", "use values > 0, e.g. 1e-8");
+    }
   }
 
   // [solver]

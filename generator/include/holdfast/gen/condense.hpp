@@ -33,6 +33,8 @@ struct CondensedQp {
   Eigen::MatrixXd reference_map;           ///< Fr (N·nu × nx)
   Eigen::MatrixXd preview_map;             ///< Fw (N·nu × N·np)
   Eigen::VectorXd constant_term;           ///< f0 (N·nu)
+  Eigen::MatrixXd disturbance_map;         ///< Fd (N·nu × nd): f += Fd d̂ (offset-free only, else empty)
+  Eigen::MatrixXd terminal_weight;         ///< Qt used
   double eigenvalue_min = 0.0;             ///< λ_min(H)
   double eigenvalue_max = 0.0;             ///< λ_max(H)
 

@@ -10,6 +10,7 @@
 #include "holdfast/gen/condense.hpp"
 #include "holdfast/gen/discretize.hpp"
 #include "holdfast/gen/model_adapter.hpp"
+#include "holdfast/gen/offset_free.hpp"
 #include "holdfast/gen/riccati.hpp"
 #include "holdfast/gen/spec.hpp"
 #include "holdfast/gen/trim.hpp"
@@ -28,6 +29,7 @@ struct GeneratedController {
   Eigen::MatrixXd terminal_weight;           ///< Qt actually used
   std::optional<RiccatiSolution> riccati;    ///< when terminal = "dare"
   CondensedQp qp;
+  std::optional<OffsetFreeDesign> offset_free;  ///< when the spec has [offset_free]
   std::string digest;                        ///< SHA-256 of the inputs (spec bytes, model, version)
 };
 

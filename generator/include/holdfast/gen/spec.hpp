@@ -47,6 +47,14 @@ struct ControllerSpec {
 
   std::vector<int> previewed_channels;  ///< disturbance channels the controller is told about
 
+  /// Offset-free MPC (optional [offset_free]): a constant disturbance state d on these channels,
+  /// estimated by a steady-state Kalman filter, and a steady-state target (x_s, u_s).
+  bool offset_free = false;
+  std::vector<int> estimated_channels;      ///< disturbance channels of d
+  Eigen::VectorXd state_noise;              ///< process noise variance on x (nx)
+  Eigen::VectorXd disturbance_noise;        ///< process noise variance on d (per estimated channel)
+  Eigen::VectorXd measurement_noise;        ///< measurement noise variance on x (nx)
+
   int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase
   int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase
   double tolerance = 0.0;            ///< solver termination: bound on |U − U*|₂ [input units]

@@ -167,7 +167,11 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       prior.noalias() += InputMap(p.observer_input) * w.previous_input;
       if constexpr (Np > 0) {
         using PreviewInputMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Np, Np == 1 ? Eigen::ColMajor : kRowMajor>>;
-        prior.noalias() += PreviewInputMap(p.observer_preview) * w.previous_preview;
+        // The preview holds point samples; over the interval that just ended the disturbance went
+        // from last step's first sample to this step's, so the observer uses their mean (first-
+        // order hold) and d̂ is left with only what the preview really missed.
+        const Eigen::Matrix<Scalar, Np, 1> interval_mean = Scalar(0.5) * (w.previous_preview + preview.col(0));
+        prior.noalias() += PreviewInputMap(p.observer_preview) * interval_mean;
       }
       prior.noalias() += EstimateMap(p.observer_disturbance) * w.disturbance_estimate;
       prior += StateVectorMap(p.observer_affine);
