@@ -3,6 +3,8 @@ holdfast_add_test(holdfast_runtime_tests
   SOURCES box_qp_test.cpp qp_instances_test.cpp invalid_input_test.cpp no_allocation_test.cpp
           dense_cholesky_test.cpp
   LIBS holdfast::runtime)
+target_compile_options(holdfast_runtime_tests PRIVATE
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/eigen_alloca_counter.hpp>")
 
 # The onboard rules as a compile check: the runtime headers must build without exceptions and RTTI,
 # with warnings as errors, for both scalars (embedded_compile_check.cpp instantiates them).

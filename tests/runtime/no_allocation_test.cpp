@@ -1,6 +1,7 @@
 // No heap allocation inside SolveBoxQp: this executable replaces the global operator new/delete
 // (all forms) and the C allocation functions (glibc, forwarding to __libc_*), counting every call.
-// Eigen allocates through std::malloc / posix_memalign, the standard library through operator new.
+// Eigen allocates through std::malloc / posix_memalign, the standard library through operator new;
+// Eigen's alloca scratch buffers are counted as well (eigen_alloca_counter.hpp).
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
@@ -17,6 +18,9 @@
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
+
+// Every Eigen stack scratch buffer (see eigen_alloca_counter.hpp) counts as an allocation.
+void HoldfastCountEigenAlloca() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 
 #if defined(__GLIBC__)
 extern "C" {

@@ -99,8 +99,8 @@ struct BoxQpSettings {
   Scalar input_limit = Scalar(1e10);
 };
 
-/// Caller-owned scratch memory, (2·Nz² + 17·Nz)·sizeof(Scalar) + 5·Nz bytes: 66 KB for Nz = 60 in
-/// double, 33 KB in float (static memory on a microcontroller). One per concurrent solver;
+/// Caller-owned scratch memory, (3·Nz² + 18·Nz)·sizeof(Scalar) + 5·Nz bytes: 95 KB for Nz = 60 in
+/// double, 48 KB in float (static memory on a microcontroller). One per concurrent solver;
 /// nothing in it needs initialising and nothing persists between solves.
 template <typename Scalar, int Nz>
 struct BoxQpWorkspace {
@@ -124,8 +124,10 @@ struct BoxQpWorkspace {
   Vector row;                // R⁻ᵀ M_{A,j}
   Vector direction;          // M_AA⁻¹ M_{A,j}
   Vector step;               // M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j}
+  Vector violation_floor;    // bound violations treated as rounding (16 ε (1 + |bound|))
   Eigen::Matrix<Scalar, Nz, Nz> factor;       // R with RᵀR = M_AA (leading num_active block)
   Eigen::Matrix<Scalar, Nz, Nz> basis;        // P = M_{:,A} R⁻¹ (first num_active columns)
+  Eigen::Matrix<Scalar, Nz, Nz> inverse_factor;  // T = R⁻¹ (upper triangular, leading block)
   std::array<int, Nz> active_index;           // A, in factor order
   std::array<std::int8_t, Nz> state;          // −1 at lb, +1 at ub, 0 free
   int num_active = 0;
@@ -140,7 +142,21 @@ using VectorRef = Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>;
 
 template <typename Scalar, int Nz>
 bool WithinLimit(const VectorRef<Scalar, Nz>& x, Scalar limit) noexcept {
-  return (x.array().abs() <= limit).all();  // false for NaN and ±Inf
+  bool ok = true;
+  for (int i = 0; i < Nz; ++i) ok &= std::abs(x(i)) <= limit;  // false for NaN and ±Inf
+  return ok;
+}
+
+/// |f|, |lb|, |ub| ≤ limit (so finite) and lb ≤ ub, in one branch-free pass.
+template <typename Scalar, int Nz>
+bool ProblemVectorsValid(const VectorRef<Scalar, Nz>& f, const VectorRef<Scalar, Nz>& lb,
+                         const VectorRef<Scalar, Nz>& ub, Scalar limit) noexcept {
+  bool ok = true;
+  for (int i = 0; i < Nz; ++i) {
+    ok &= (std::abs(f(i)) <= limit) & (std::abs(lb(i)) <= limit) & (std::abs(ub(i)) <= limit) &
+          (lb(i) <= ub(i));
+  }
+  return ok;
 }
 
 /// Projected gradient v (see the file comment) into `v`; returns ‖v‖₂.
@@ -209,12 +225,23 @@ void StateFromPoint(const Eigen::Matrix<Scalar, Nz, 1>& u, const VectorRef<Scala
 
 enum class ActiveSetResult : std::uint8_t { kCertified, kNotCertified };
 
-/// Removes active entry k (factor column, index, multiplier) and frees its variable.
+/// Removes active entry k (factor column, index, multiplier) and frees its variable. The Givens
+/// rotations that restore R are applied to the columns of P and T as well; T then loses row k.
 template <typename Scalar, int Nz>
 void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
-  CholeskyDeleteInPlace(w.factor, w.num_active, k, w.basis);
+  const int a = w.num_active;
+  CholeskyDeleteInPlace(w.factor, a, k, [&](int p, Scalar c, Scalar s) {
+    RotateColumns(w.basis, Nz, p, c, s);
+    RotateColumns(w.inverse_factor, a, p, c, s);
+  });
+  // T_new = (T Gᵀ) without row k and without its last column (the rotated row k is zero in exact
+  // arithmetic); the strictly lower triangle is reset to exact zeros.
+  for (int col = 0; col + 1 < a; ++col) {
+    for (int row = k; row + 1 < a; ++row) w.inverse_factor(row, col) = w.inverse_factor(row + 1, col);
+    for (int row = col + 1; row + 1 < a; ++row) w.inverse_factor(row, col) = Scalar(0);
+  }
   w.state[static_cast<std::size_t>(w.active_index[static_cast<std::size_t>(k)])] = 0;
-  for (int p = k; p + 1 < w.num_active; ++p) {
+  for (int p = k; p + 1 < a; ++p) {
     w.active_index[static_cast<std::size_t>(p)] = w.active_index[static_cast<std::size_t>(p + 1)];
     w.multipliers(p) = w.multipliers(p + 1);
   }
@@ -222,25 +249,33 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 }
 
 /// For a candidate bound j: r = R⁻ᵀ M_{A,j} = P_{j,:}ᵀ into workspace.row (free, since
-/// P = M_{:,A} R⁻¹) and the step s = M_{:,j} − P r = M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j} into
-/// workspace.step (a axpys of length Nz). Returns the Schur complement M_jj − ‖r‖² = s_j.
+/// P = M_{:,A} R⁻¹), z = M_AA⁻¹ M_{A,j} = T r into workspace.direction, and the step
+/// s = M_{:,j} − P r = M_{:,j} − M_{:,A} z into workspace.step: two gemvs, a² + a·Nz flops, no
+/// triangular solve. Returns the Schur complement M_jj − ‖r‖² (= s_j).
 template <typename Scalar, int Nz>
 Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   const int a = w.num_active;
   w.row.head(a) = w.basis.row(j).head(a).transpose();
+  // Column-major gemvs on contiguous operands: Eigen runs them in place (no scratch buffer).
+  w.direction.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a) * w.row.head(a);
   w.step = data.inverse_hessian.col(j);
-  // Column-major gemv on contiguous operands: Eigen runs it in place (no scratch buffer).
   w.step.noalias() -= w.basis.leftCols(a) * w.row.head(a);
-  return data.inverse_hessian(j, j) - w.row.head(w.num_active).squaredNorm();
+  return data.inverse_hessian(j, j) - w.row.head(a).squaredNorm();
 }
 
-/// Adds bound j (after PrepareColumn) to the factor R and to P = M_{:,A} R⁻¹.
+/// Adds bound j (after PrepareColumn) to R, T = R⁻¹ and P = M_{:,A} R⁻¹:
+/// R' = [R r; 0 d], T' = [T −z/d; 0 1/d], P' = [P s/d], d = sqrt(Schur complement).
 template <typename Scalar, int Nz>
 void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   using std::sqrt;
-  CholeskyAppendInPlace(w.factor, w.num_active, w.row, schur);
-  w.basis.col(w.num_active) = w.step / sqrt(schur);
-  w.active_index[static_cast<std::size_t>(w.num_active)] = j;
+  const int a = w.num_active;
+  const Scalar inverse_d = Scalar(1) / sqrt(schur);
+  CholeskyAppendInPlace(w.factor, a, w.row, schur);
+  w.inverse_factor.col(a).head(a) = w.direction.head(a) * -inverse_d;
+  w.inverse_factor.row(a).head(a).setZero();
+  w.inverse_factor(a, a) = inverse_d;
+  w.basis.col(a) = w.step * inverse_d;
+  w.active_index[static_cast<std::size_t>(a)] = j;
   ++w.num_active;
 }
 
@@ -250,8 +285,8 @@ void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 /// A. Each iteration adds the most violated bound, or drops the first bound whose multiplier
 /// reaches zero on the way; the dual objective increases, so a set never repeats (in exact
 /// arithmetic). Starts from workspace.state (empty = from U_unc, else a warm start whose
-/// dual-infeasible bounds are dropped first). Cost per iteration: two triangular solves of size a
-/// and a axpys of length Nz, i.e. O(a² + a·Nz) flops, no refactorisation.
+/// dual-infeasible bounds are dropped first). Cost per iteration: two gemvs (T r and P r),
+/// a² + a·Nz multiply-adds, plus O(a·Nz) for a drop; never a refactorisation.
 template <typename Scalar, int Nz>
 ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
                                  const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
@@ -287,7 +322,9 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
         const int i = w.active_index[static_cast<std::size_t>(p)];
         w.multipliers(p) = bound_of(i) - w.unconstrained(i);
       }
-      CholeskySolveInPlace(w.factor, w.num_active, w.multipliers);
+      const int a = w.num_active;  // w_A = T Tᵀ (b_A − U_unc,A)
+      w.row.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a).transpose() * w.multipliers.head(a);
+      w.multipliers.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a) * w.row.head(a);
       int worst = -1;
       Scalar worst_value = Scalar(0);
       for (int p = 0; p < w.num_active; ++p) {
@@ -312,23 +349,27 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     w.face_solution(i) = bound_of(i);
   }
 
+  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
   int pending = -1;           // bound being added, possibly over several partial steps
   Scalar pending_weight = 0;  // its multiplier so far
   std::int8_t pending_side = 0;
   while (budget_left()) {
     if (pending < 0) {
+      // Most violated free bound; violations below the rounding floor count as satisfied.
       Scalar worst = Scalar(0);
       for (int i = 0; i < Nz; ++i) {
-        if (side(i) != 0) continue;
         const Scalar below = lb(i) - w.face_solution(i);
         const Scalar above = w.face_solution(i) - ub(i);
-        const Scalar floor = Scalar(16) * eps * (Scalar(1) + std::abs(below > 0 ? lb(i) : ub(i)));
-        const Scalar violation = below > above ? below : above;
-        if (violation > floor && violation > worst) {
+        const Scalar violation = (below > above ? below : above) - w.violation_floor(i);
+        if (side(i) == 0 && violation > worst) {
           worst = violation;
           pending = i;
-          pending_side = below > above ? std::int8_t{-1} : std::int8_t{1};
         }
+      }
+      if (pending >= 0) {
+        pending_side = lb(pending) - w.face_solution(pending) > w.face_solution(pending) - ub(pending)
+                           ? std::int8_t{-1}
+                           : std::int8_t{1};
       }
       if (pending < 0) break;  // primal feasible: optimal
       pending_weight = Scalar(0);
@@ -337,8 +378,6 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     const Scalar target = pending_side < 0 ? lb(j) : ub(j);
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, j, w);
     if (!(schur > pivot_floor * data.inverse_hessian(j, j))) break;  // numerically dependent
-    w.direction.head(w.num_active) = w.row.head(w.num_active);
-    CholeskyBackwardInPlace(w.factor, w.num_active, w.direction);  // z = M_AA⁻¹ M_Aj
     // A unit change of w_j moves U by s (workspace.step) and U_j by the Schur complement.
     const Scalar sigma = pending_side < 0 ? Scalar(1) : Scalar(-1);
     const Scalar full = (target - w.face_solution(j)) * sigma / schur;  // ≥ 0
@@ -494,8 +533,7 @@ template <typename Scalar, int Nz>
       limit > Scalar(0) && tol > Scalar(0) && data.min_eigenvalue > Scalar(0) &&
       data.max_eigenvalue >= data.min_eigenvalue && data.gradient_step > Scalar(0) &&
       data.momentum >= Scalar(0) && data.momentum < Scalar(1) &&
-      detail::WithinLimit<Scalar, Nz>(linear, limit) && detail::WithinLimit<Scalar, Nz>(lower, limit) &&
-      detail::WithinLimit<Scalar, Nz>(upper, limit) && (lower.array() <= upper.array()).all() &&
+      detail::ProblemVectorsValid<Scalar, Nz>(linear, lower, upper, limit) &&
       (warm_start == nullptr || detail::WithinLimit<Scalar, Nz>(*warm_start, limit));
   if (!valid) {
     detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
@@ -506,15 +544,21 @@ template <typename Scalar, int Nz>
 
   // Phase 1: the unconstrained minimiser.
   w.unconstrained.noalias() = data.inverse_hessian * linear;
-  w.unconstrained = -w.unconstrained;
-  if (!w.unconstrained.allFinite()) {  // only possible with corrupt data (H, M)
+  // Negate, and test finiteness and box membership in one pass (NaN fails both comparisons).
+  bool inside = true;
+  bool finite = true;
+  for (int i = 0; i < Nz; ++i) {
+    const Scalar ui = -w.unconstrained(i);
+    w.unconstrained(i) = ui;
+    finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
+    inside &= (ui >= lower(i)) & (ui <= upper(i));
+  }
+  if (!finite) {  // only possible with corrupt data (H, M)
     detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
     return info;
   }
   w.best_bound = std::numeric_limits<Scalar>::infinity();
   ActiveSetResult result = ActiveSetResult::kNotCertified;
-  const bool inside = (w.unconstrained.array() >= lower.array()).all() &&
-                      (w.unconstrained.array() <= upper.array()).all();
   if (inside) {
     w.face_solution = w.unconstrained;
     Scalar bound = detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol,

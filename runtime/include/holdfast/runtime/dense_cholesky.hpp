@@ -50,12 +50,13 @@ void CholeskySolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, in
 }
 
 /// Removes row and column k of A from its factor (size×size → (size−1)×(size−1)) with Givens
-/// rotations: O(size²) instead of a refactorisation. The same rotations are applied to the
-/// columns of `basis` (any matrix B with ≥ size columns; B ← B Gᵀ), which keeps a companion
-/// matrix such as P = C R⁻¹ consistent: afterwards its first size−1 columns are C' R'⁻¹.
-template <typename Scalar, int Capacity, typename Basis>
+/// rotations: O(size²) instead of a refactorisation. `on_rotation(p, c, s)` is called for each
+/// rotation G_p of rows (p, p+1) (R ← G_p R); apply it to the columns p, p+1 of any companion
+/// matrix B (B ← B G_pᵀ: col_p ← c·col_p + s·col_{p+1}, col_{p+1} ← c·col_{p+1} − s·col_p) to
+/// keep, e.g., P = C R⁻¹ consistent (RotateColumns does exactly that).
+template <typename Scalar, int Capacity, typename OnRotation>
 void CholeskyDeleteInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size, int k,
-                           Basis& basis) noexcept {
+                           OnRotation&& on_rotation) noexcept {
   using std::sqrt;
   for (int col = k; col + 1 < size; ++col) r.col(col).head(col + 2) = r.col(col + 1).head(col + 2);
   // Columns k … size−2 are now upper Hessenberg; rotate rows (p, p+1) to clear r(p+1, p).
@@ -73,12 +74,18 @@ void CholeskyDeleteInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int siz
       r(p, col) = c * x + s * y;
       r(p + 1, col) = c * y - s * x;
     }
-    for (int i = 0; i < basis.rows(); ++i) {
-      const Scalar x = basis(i, p);
-      const Scalar y = basis(i, p + 1);
-      basis(i, p) = c * x + s * y;
-      basis(i, p + 1) = c * y - s * x;
-    }
+    on_rotation(p, c, s);
+  }
+}
+
+/// B ← B G_pᵀ on columns p, p+1 over the first `rows` rows (see CholeskyDeleteInPlace).
+template <typename Matrix, typename Scalar>
+void RotateColumns(Matrix& b, int rows, int p, Scalar c, Scalar s) noexcept {
+  for (int i = 0; i < rows; ++i) {
+    const Scalar x = b(i, p);
+    const Scalar y = b(i, p + 1);
+    b(i, p) = c * x + s * y;
+    b(i, p + 1) = c * y - s * x;
   }
 }
 
