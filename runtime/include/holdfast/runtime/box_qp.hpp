@@ -81,11 +81,11 @@ template <typename Scalar>
 struct BoxQpSettings {
   /// Stop when the certified bound on ‖U − U*‖₂ is at most this [input units]; > 0.
   Scalar tolerance = DefaultBoxQpTolerance<Scalar>();
-  /// Cap on active-set (Newton) iterations over all phases, ≥ 0; 0 disables Phases 2 and the
-  /// Newton attempts of Phase 3 (Phase 1 still runs). One iteration adds or drops one bound and
-  /// costs at most 2·Nz² flops (two triangular solves and Nz axpys); a (re)start from a given set
-  /// also counts one and costs at most Nz³/3.
-  int max_newton_iterations = 120;
+  /// Cap on active-set (Newton) iterations over all phases, ≥ 0; 0 disables Phase 2 and the
+  /// Newton attempts of Phase 3 (Phase 1 still runs). One iteration adds or drops one bound
+  /// (also while starting from a warm start's set): ≤ 2·Nz² multiply-adds for an add, ≤ 9·Nz²
+  /// for a drop, and there are never more drops than adds. The thesis recovery QPs need ≤ 66.
+  int max_newton_iterations = 80;
   /// Cap on fast-gradient iterations (one Nz×Nz mat-vec each), ≥ 0.
   int max_gradient_iterations = 300;
   /// Fast-gradient iterations between two Newton attempts on the identified face, ≥ 1.
@@ -302,10 +302,17 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   };
   if (!budget_left()) return ActiveSetResult::kNotCertified;
 
-  // Factor M_AA for the starting set by successive appends (a³/3 flops in total).
+  // Factor M_AA for the starting set by successive appends. Each append (and each start-up drop
+  // below) costs what an iteration costs and is counted as one, so the cap bounds the work.
   w.num_active = 0;
   for (int i = 0; i < Nz; ++i) {
     if (side(i) == 0) continue;
+    if (!budget_left()) {
+      w.state[static_cast<std::size_t>(i)] = 0;
+      continue;
+    }
+    ++iterations;
+    ++info.newton_iterations;
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, i, w);
     if (schur > pivot_floor * data.inverse_hessian(i, i)) {
       AppendActive<Scalar, Nz>(i, schur, w);
@@ -314,8 +321,6 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     }
   }
   if (w.num_active > 0) {
-    ++info.newton_iterations;  // the start-up factorisation counts as one Newton iteration
-    ++iterations;
     // w_A = M_AA⁻¹ (b_A − U_unc,A); drop the most dual-infeasible bound until all signs are right.
     for (int guard = 0; guard < Nz && w.num_active > 0; ++guard) {
       for (int p = 0; p < w.num_active; ++p) {
@@ -336,7 +341,9 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
           worst = p;
         }
       }
-      if (worst < 0) break;
+      if (worst < 0 || !budget_left()) break;
+      ++iterations;
+      ++info.newton_iterations;
       DropActive<Scalar, Nz>(worst, w);
     }
   }
