@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "holdfast/models/simulator.hpp"
+#include "holdfast/models/thruster_lag.hpp"
 #include "koch2017/koch2017.hpp"
 
 namespace holdfast::validation {
@@ -26,57 +28,114 @@ std::string RunSpec::ControllerName() const {
 std::string RunSpec::Id() const {
   std::string id = scenario.name + "_" + ControllerName();
   if (controller == ControllerKind::kMpc || controller == ControllerKind::kMpcOffsetFree) id += fmt::format("_c{:03d}", static_cast<int>(std::lround(certainty * 100.0)));
+  if (rate_limit > 0.0) id += fmt::format("_rate{:g}", rate_limit);
+  if (thruster_lag > 0.0) id += fmt::format("_lag{:g}", thruster_lag);
   return id;
 }
 
-RunResult RunClosedLoop(const RunSpec& spec) {
-  const Scenario& s = spec.scenario;
-  std::unique_ptr<Controller> controller;
-  switch (spec.controller) {
-    case ControllerKind::kOpenLoop: controller = MakeOpenLoop(); break;
-    case ControllerKind::kPilim: controller = MakePilim(s); break;
-    case ControllerKind::kMpc: controller = MakeMpc(s, spec.certainty); break;
-    case ControllerKind::kMpcOffsetFree: controller = MakeOffsetFreeMpc(s, spec.certainty); break;
+namespace {
+
+/// The plant without or with thruster lag: its state, and the vehicle state the controller sees.
+struct DirectPlant {
+  using Plant = Model;
+  static Plant Make(double) { return Model{}; }
+  static Plant::State<double> Initial() { return Plant::State<double>::Zero(); }
+  static State Vehicle(const Plant::State<double>& x) { return x; }
+  static Thrust Delivered(const Plant::State<double>&, const Thrust& last_command) { return last_command; }
+};
+struct LaggedPlant {
+  using Plant = models::LaggedThrusters<Model>;
+  static Plant Make(double lag) { return Plant(Model{}, lag); }
+  static Plant::State<double> Initial(const Thrust& trim) {
+    Plant::State<double> x = Plant::State<double>::Zero();
+    x.tail<6>() = trim;  // the thrusters already deliver the trim thrust
+    return x;
   }
-  const models::Simulator<Model> plant(Model{}, s.plant_step);
+  static State Vehicle(const Plant::State<double>& x) { return x.head<12>(); }
+  static Thrust Delivered(const Plant::State<double>& x, const Thrust&) { return x.tail<6>(); }
+};
+
+struct Pending {
+  double time;
+  State state;
+  Thrust thrust;
+  Vector6 w;
+  size_t samples;
+};
+
+template <typename PlantKind, typename Initial>
+void Simulate(const RunSpec& spec, Controller& controller, const Initial& initial, RunMetrics& m,
+              std::vector<Pending>& pending, State& final_state) {
+  const Scenario& s = spec.scenario;
+  const auto plant_model = PlantKind::Make(spec.thruster_lag);
+  const models::Simulator<typename PlantKind::Plant> plant(plant_model, s.plant_step);
   const auto disturbance = [&s](double t) { return Model::Disturbance<double>(s.Disturbance(t)); };
   const long steps = std::lround(s.duration / s.plant_step);
-
-  RunResult result;
-  result.spec = spec;
-  State x = State::Zero();  // the trim equilibrium: at rest at η_ref = 0 with the trim thrust
-  struct Pending {
-    double time;
-    State state;
-    Thrust thrust;
-    Vector6 w;
-    size_t samples;
-  };
-  std::vector<Pending> pending;
-  RunMetrics& m = result.metrics;
+  const long steps_per_sample = std::lround(0.2 / s.plant_step);
+  auto x = initial;
+  std::vector<Thrust> history;  // commanded thrust per plant step, for the rate measure
+  history.reserve(static_cast<size_t>(steps));
   auto account = [&](const State& state, const Thrust* thrust) {
     m.peak_abs_theta_deg = std::max(m.peak_abs_theta_deg, std::abs(state(Model::kPitch)) * kRadToDeg);
     m.peak_abs_x_m = std::max(m.peak_abs_x_m, std::abs(state(Model::kNorth)));
     m.peak_abs_z_m = std::max(m.peak_abs_z_m, std::abs(state(Model::kDown)));
     if (thrust) m.max_abs_thrust_n = std::max(m.max_abs_thrust_n, thrust->cwiseAbs().maxCoeff());
   };
+  const Thrust trim = MakeOpenLoop()->Compute(0, 0.0, State::Zero(), Thrust::Zero());
   for (long i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) * s.plant_step;
+    const State vehicle = PlantKind::Vehicle(x);
     if (i == steps) {
-      account(x, nullptr);
-      pending.push_back({t, x, pending.empty() ? Thrust::Zero() : pending.back().thrust, s.Disturbance(t),
-                         controller->samples().size()});
+      account(vehicle, nullptr);
+      pending.push_back({t, vehicle, history.empty() ? trim : history.back(), s.Disturbance(t), controller.samples().size()});
+      final_state = vehicle;
       break;
     }
-    const Thrust thrust = controller->Compute(i, t, x);
-    account(x, &thrust);
-    if (i % spec.log_every == 0) pending.push_back({t, x, thrust, s.Disturbance(t), controller->samples().size()});
+    const Thrust thrust = controller.Compute(i, t, vehicle, PlantKind::Delivered(x, history.empty() ? trim : history.back()));
+    account(vehicle, &thrust);
+    const Thrust& before = i >= steps_per_sample ? history[static_cast<size_t>(i - steps_per_sample)] : trim;
+    m.max_rate_n = std::max(m.max_rate_n, (thrust - before).cwiseAbs().maxCoeff());
+    history.push_back(thrust);
+    if (i % spec.log_every == 0) pending.push_back({t, vehicle, thrust, s.Disturbance(t), controller.samples().size()});
     x = plant.Step(x, thrust, disturbance, t, s.plant_step);
+  }
+}
+
+}  // namespace
+
+RunResult RunClosedLoop(const RunSpec& spec) {
+  const Scenario& s = spec.scenario;
+  // Runs with a rate limit use the thruster-aware controllers (rate limit and lag model built in).
+  const bool rate_limited = spec.rate_limit > 0.0;
+  if (rate_limited && spec.rate_limit != kGeneratedRateLimit &&
+      (spec.controller == ControllerKind::kMpc || spec.controller == ControllerKind::kMpcOffsetFree)) {
+    throw std::invalid_argument(fmt::format("RunClosedLoop(): the generated thruster-aware controllers use {} N per sample, "
+                                            "got {}. Fix: use --rate-limit {} or regenerate specs/*_lagged.toml",
+                                            kGeneratedRateLimit, spec.rate_limit, kGeneratedRateLimit));
+  }
+  std::unique_ptr<Controller> controller;
+  switch (spec.controller) {
+    case ControllerKind::kOpenLoop: controller = MakeOpenLoop(); break;
+    case ControllerKind::kPilim: controller = MakePilim(s, spec.rate_limit); break;
+    case ControllerKind::kMpc: controller = MakeMpc(s, spec.certainty, rate_limited); break;
+    case ControllerKind::kMpcOffsetFree: controller = MakeOffsetFreeMpc(s, spec.certainty, rate_limited); break;
+  }
+  RunResult result;
+  result.spec = spec;
+  RunMetrics& m = result.metrics;
+  std::vector<Pending> pending;
+  State x = State::Zero();
+  if (spec.thruster_lag > 0.0) {
+    const Thrust trim = MakeOpenLoop()->Compute(0, 0.0, State::Zero(), Thrust::Zero());
+    Simulate<LaggedPlant>(spec, *controller, LaggedPlant::Initial(trim), m, pending, x);
+  } else {
+    Simulate<DirectPlant>(spec, *controller, DirectPlant::Initial(), m, pending, x);
   }
   result.samples = controller->samples();
   for (const Pending& p : pending) {
     result.rows.push_back({p.time, p.state, p.thrust, p.w, p.samples > 0 ? &result.samples[p.samples - 1] : nullptr});
   }
+  m.final_pose_error = x.tail<6>().cwiseAbs().maxCoeff();
   m.final_theta_deg = x(Model::kPitch) * kRadToDeg;
   m.final_x_m = x(Model::kNorth);
   if (!result.samples.empty()) {

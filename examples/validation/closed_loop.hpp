@@ -19,6 +19,8 @@ struct RunSpec {
   ControllerKind controller = ControllerKind::kMpc;
   double certainty = 1.0;   ///< c, MPC only
   int log_every = 10;       ///< plant steps between logged rows
+  double rate_limit = 0.0;  ///< thruster rate limit [N per 0.2 s sample], 0: none (MPC: the rate-limited controller)
+  double thruster_lag = 0.0;///< first-order thruster time constant in the plant [s], 0: none
 
   std::string ControllerName() const;
   /// File stem, e.g. "pitch_mpc_c080", "surge_pilim".
@@ -37,6 +39,8 @@ struct RunMetrics {
   double peak_abs_theta_deg = 0.0, peak_abs_x_m = 0.0, peak_abs_z_m = 0.0;
   double final_theta_deg = 0.0, final_x_m = 0.0;
   double max_abs_thrust_n = 0.0;
+  double max_rate_n = 0.0;   ///< largest |F(t) − F(t − 0.2 s)| of the commanded thrust [N]
+  double final_pose_error = 0.0;  ///< max |η_i| at the end [m, rad]
   std::optional<double> solve_us_median, solve_us_max;
   int invalid_samples = 0, capped_samples = 0;  ///< MPC steps with invalid-input / max-iterations status
   int max_newton_iterations = 0, max_gradient_iterations = 0;

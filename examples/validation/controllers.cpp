@@ -7,6 +7,8 @@
 
 #include "koch2017/koch2017.hpp"
 #include "koch2017_offset_free/koch2017_offset_free.hpp"
+#include "koch2017_lagged/koch2017_lagged.hpp"
+#include "koch2017_offset_free_lagged/koch2017_offset_free_lagged.hpp"
 
 namespace holdfast::validation {
 namespace {
@@ -22,7 +24,7 @@ Thrust TrimThrust() {
 class OpenLoop final : public Controller {
  public:
   std::string name() const override { return "open_loop"; }
-  Thrust Compute(long, double, const State&) override { return TrimThrust(); }
+  Thrust Compute(long, double, const State&, const Thrust&) override { return TrimThrust(); }
 };
 
 /// PILIM (Koch 2017 §3.2, Fig. 3.3, Table 4.2): per DoF, an outer P loop on the pose error in
@@ -33,7 +35,8 @@ class OpenLoop final : public Controller {
 /// Continuous time: evaluated at every plant step, the integrators advanced by Euler at that step.
 class Pilim final : public Controller {
  public:
-  explicit Pilim(double step) : step_(step) {
+  /// `slew_limit` [N per plant step], 0 for none: the continuous counterpart of a per-sample rate limit.
+  Pilim(double step, double slew_limit) : step_(step), slew_limit_(slew_limit) {
     const Model model;
     const Eigen::Matrix<double, 6, 6> T = model.Allocation();
     allocation_inverse_ = T.completeOrthogonalDecomposition().pseudoInverse();
@@ -44,7 +47,7 @@ class Pilim final : public Controller {
 
   std::string name() const override { return "pilim"; }
 
-  Thrust Compute(long, double, const State& x) override {
+  Thrust Compute(long, double, const State& x, const Thrust&) override {
     using std::cos;
     using std::sin;
     const double phi = x(Model::kRoll), theta = x(Model::kPitch), psi = x(Model::kYaw);
@@ -66,7 +69,11 @@ class Pilim final : public Controller {
     const Vector6 velocity_error = velocity_reference - x.head<6>();
     const Vector6 force = kVelocityP.cwiseProduct(velocity_error) + kVelocityI.cwiseProduct(integral_);
     const Thrust demanded = allocation_inverse_ * force;
-    const Thrust thrust = demanded.cwiseMax(-kThrustLimit).cwiseMin(kThrustLimit);
+    Thrust thrust = demanded.cwiseMax(-kThrustLimit).cwiseMin(kThrustLimit);
+    if (slew_limit_ > 0.0) {
+      thrust = thrust.cwiseMax(previous_ - Thrust::Constant(slew_limit_)).cwiseMin(previous_ + Thrust::Constant(slew_limit_));
+    }
+    previous_ = thrust;
     const bool saturated = (demanded - thrust).cwiseAbs().maxCoeff() > 0.0;
     for (int i = 0; i < 6; ++i) {
       const bool winding_up = saturated && velocity_error(i) * force(i) > 0.0;
@@ -85,34 +92,32 @@ class Pilim final : public Controller {
   static constexpr double kThrustLimit = 50.0;
 
   double step_;
+  double slew_limit_;
+  Thrust previous_ = TrimThrust();
   Eigen::Matrix<double, 6, 6> allocation_inverse_;
   Vector6 integral_ = Vector6::Zero();
 };
 
 /// The generated controllers share one API; these adapters name them.
-struct PlainMpc {
-  using Workspace = generated::koch2017::Workspace;
-  using PreviewMatrix = generated::koch2017::PreviewMatrix;
-  static constexpr const char* kName = "mpc";
-  static constexpr int kHorizon = generated::koch2017::kHorizon;
-  static constexpr double kSampleTime = generated::koch2017::kSampleTime;
-  static runtime::StepInfo Step(const State& x, const State& r, const PreviewMatrix& p, Workspace& w, Thrust& u) {
-    return generated::koch2017::Step(x, r, p, w, u);
+#define HOLDFAST_GENERATED_API(Adapter, controller, label)                                                  \
+  struct Adapter {                                                                                           \
+    using Workspace = generated::controller::Workspace;                                                      \
+    using PreviewMatrix = generated::controller::PreviewMatrix;                                              \
+    static constexpr const char* kName = label;                                                              \
+    static constexpr int kHorizon = generated::controller::kHorizon;                                         \
+    static constexpr double kSampleTime = generated::controller::kSampleTime;                                \
+    using StateVector = generated::controller::StateVector;                                                  \
+    static runtime::StepInfo Step(const StateVector& x, const StateVector& r, const PreviewMatrix& p, Workspace& w, \
+                                  Thrust& u) {                                                               \
+      return generated::controller::Step(x, r, p, w, u);                                                     \
+    }                                                                                                        \
+    static void Reset(Workspace& w) { generated::controller::Reset(w); }                                    \
   }
-  static void Reset(Workspace& w) { generated::koch2017::Reset(w); }
-};
-
-struct OffsetFreeMpc {
-  using Workspace = generated::koch2017_offset_free::Workspace;
-  using PreviewMatrix = generated::koch2017_offset_free::PreviewMatrix;
-  static constexpr const char* kName = "mpc_offset_free";
-  static constexpr int kHorizon = generated::koch2017_offset_free::kHorizon;
-  static constexpr double kSampleTime = generated::koch2017_offset_free::kSampleTime;
-  static runtime::StepInfo Step(const State& x, const State& r, const PreviewMatrix& p, Workspace& w, Thrust& u) {
-    return generated::koch2017_offset_free::Step(x, r, p, w, u);
-  }
-  static void Reset(Workspace& w) { generated::koch2017_offset_free::Reset(w); }
-};
+HOLDFAST_GENERATED_API(PlainMpc, koch2017, "mpc");
+HOLDFAST_GENERATED_API(OffsetFreeMpc, koch2017_offset_free, "mpc_offset_free");
+HOLDFAST_GENERATED_API(LaggedMpc, koch2017_lagged, "mpc");
+HOLDFAST_GENERATED_API(LaggedOffsetFreeMpc, koch2017_offset_free_lagged, "mpc_offset_free");
+#undef HOLDFAST_GENERATED_API
 
 template <typename Api>
 class Mpc final : public Controller {
@@ -125,15 +130,21 @@ class Mpc final : public Controller {
 
   std::string name() const override { return Api::kName; }
 
-  Thrust Compute(long step, double, const State& x) override {
+  Thrust Compute(long step, double, const State& vehicle, const Thrust& delivered) override {
     if (step % steps_per_sample_ == 0) {
+      // A thruster-aware controller measures the delivered thrust too (its state is [x; F]).
+      using StateVector = typename Api::StateVector;
+      StateVector x = StateVector::Zero();
+      x.template head<12>() = vehicle;
+      if constexpr (StateVector::RowsAtCompileTime > 12) x.template tail<6>() = delivered;
       const long k = step / steps_per_sample_;
       typename Api::PreviewMatrix preview;
       for (int j = 0; j < Api::kHorizon; ++j) {
         // Eq. (4.1): c·w((k + j) Ts), held over prediction step j.
         preview.col(j) = certainty_ * scenario_.Disturbance(static_cast<double>(k + j) * Api::kSampleTime);
       }
-      const State reference = State::Zero();
+      StateVector reference = StateVector::Zero();
+      if constexpr (StateVector::RowsAtCompileTime > 12) reference.template tail<6>() = TrimThrust();
       const auto start = std::chrono::steady_clock::now();
       const auto info = Api::Step(x, reference, preview, *workspace_, held_);
       const auto stop = std::chrono::steady_clock::now();
@@ -158,11 +169,15 @@ class Mpc final : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> MakeOpenLoop() { return std::make_unique<OpenLoop>(); }
-std::unique_ptr<Controller> MakePilim(const Scenario& scenario) { return std::make_unique<Pilim>(scenario.plant_step); }
-std::unique_ptr<Controller> MakeMpc(const Scenario& scenario, double certainty) {
+std::unique_ptr<Controller> MakePilim(const Scenario& scenario, double rate_limit, double sample_time) {
+  return std::make_unique<Pilim>(scenario.plant_step, rate_limit * scenario.plant_step / sample_time);
+}
+std::unique_ptr<Controller> MakeMpc(const Scenario& scenario, double certainty, bool thruster_aware) {
+  if (thruster_aware) return std::make_unique<Mpc<LaggedMpc>>(scenario, certainty);
   return std::make_unique<Mpc<PlainMpc>>(scenario, certainty);
 }
-std::unique_ptr<Controller> MakeOffsetFreeMpc(const Scenario& scenario, double certainty) {
+std::unique_ptr<Controller> MakeOffsetFreeMpc(const Scenario& scenario, double certainty, bool thruster_aware) {
+  if (thruster_aware) return std::make_unique<Mpc<LaggedOffsetFreeMpc>>(scenario, certainty);
   return std::make_unique<Mpc<OffsetFreeMpc>>(scenario, certainty);
 }
 

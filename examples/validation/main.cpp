@@ -24,6 +24,8 @@ int Run(int argc, char** argv) {
   std::vector<std::string> controllers{"open_loop", "pilim", "mpc", "mpc_offset_free"};
   std::vector<double> certainties{100, 99, 95, 90, 80, 70, 50, 0};
   bool no_plots = false;
+  bool no_extensions = false;
+  double rate_limit = kGeneratedRateLimit, thruster_lag = 0.1;
   int log_every = 10;
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge")->capture_default_str()
@@ -33,6 +35,10 @@ int Run(int argc, char** argv) {
   app.add_option("--certainty", certainties, "MPC certainty factors c [%]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
   app.add_option("--log-every", log_every, "plant steps (1 ms) between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", no_plots, "write CSVs only");
+  app.add_flag("--thesis-only", no_extensions, "skip the rate-limit / thruster-lag runs");
+  app.add_option("--rate-limit", rate_limit, "rate limit of the extension runs [N per 0.2 s]")->capture_default_str();
+  app.add_option("--thruster-lag", thruster_lag, "thruster time constant of the extension runs [s]")->capture_default_str()
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,9 +51,22 @@ int Run(int argc, char** argv) {
     for (const std::string& c : controllers) {
       if (c == "mpc" || c == "mpc_offset_free") {
         const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
-        for (double certainty : certainties) specs.push_back({scenario, kind, certainty / 100.0, log_every});
+        for (double certainty : certainties) specs.push_back({scenario, kind, certainty / 100.0, log_every, 0.0, 0.0});
       } else {
-        specs.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every});
+        specs.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every, 0.0, 0.0});
+      }
+    }
+  }
+  // Beyond the thesis: a thruster rate limit in the controllers and a first-order thruster lag in
+  // the plant, for MPC and offset-free MPC at full and no preview, and PILIM (same lag, slew-limited).
+  if (!no_extensions) {
+    for (const std::string& name : scenarios) {
+      const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
+      for (const std::string& c : controllers) {
+        if (c == "pilim") specs.push_back({scenario, ControllerKind::kPilim, 0.0, log_every, rate_limit, thruster_lag});
+        if (c != "mpc" && c != "mpc_offset_free") continue;
+        const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
+        for (double certainty : {1.0, 0.0}) specs.push_back({scenario, kind, certainty, log_every, rate_limit, thruster_lag});
       }
     }
   }
@@ -57,7 +76,7 @@ int Run(int argc, char** argv) {
     RunResult run = RunClosedLoop(specs[i]);
     const std::string csv = fmt::format("{}/{}.csv", out, run.spec.Id());
     WriteRunCsv(csv, run);
-    fmt::print("[{:2}/{}] {:<18} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
+    fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
                run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
     run.rows.clear();  // the CSV has them; keep memory flat
     runs.push_back(std::move(run));

@@ -66,35 +66,40 @@ void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs
   std::fprintf(f.handle,
                "scenario,controller,certainty,peak_abs_theta_deg,peak_abs_x_m,peak_abs_z_m,final_theta_deg,final_x_m,"
                "max_abs_thrust_N,solve_us_median,solve_us_max,invalid_samples,capped_samples,max_newton_iterations,"
-               "max_gradient_iterations\n");
+               "max_gradient_iterations,rate_limit_N,thruster_lag_s,max_rate_N,final_pose_error\n");
   for (const RunResult& r : runs) {
     const RunMetrics& m = r.metrics;
     const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
     std::fprintf(f.handle, "%s\n",
-                 fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{},{},{}", r.spec.scenario.name,
+                 fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{},{},{},{:g},{:g},{:.9g},{:.3g}",
+                             r.spec.scenario.name,
                              r.spec.ControllerName(), mpc ? fmt::format("{:g}", r.spec.certainty) : "",
                              m.peak_abs_theta_deg, m.peak_abs_x_m, m.peak_abs_z_m, m.final_theta_deg, m.final_x_m,
                              m.max_abs_thrust_n, Optional(m.solve_us_median), Optional(m.solve_us_max),
                              mpc ? std::to_string(m.invalid_samples) : "", mpc ? std::to_string(m.capped_samples) : "",
                              mpc ? std::to_string(m.max_newton_iterations) : "",
-                             mpc ? std::to_string(m.max_gradient_iterations) : "")
+                             mpc ? std::to_string(m.max_gradient_iterations) : "", r.spec.rate_limit, r.spec.thruster_lag,
+                             m.max_rate_n, m.final_pose_error)
                      .c_str());
   }
 }
 
 std::string ComparisonTable(const std::vector<RunResult>& runs) {
-  std::string out = fmt::format("{:<8} {:<10} {:>5} | {:>12} {:>12} {:>12} {:>11} | {:>10} {:>9} | {}\n", "scenario",
-                                "controller", "c[%]", "|theta|max°", "|x|max [m]", "|z|max [m]", "|F|max [N]",
-                                "solve µs", "max µs", "thesis");
-  out += std::string(130, '-') + "\n";
+  std::string out = fmt::format("{:<8} {:<16} {:>5} {:>6} {:>5} | {:>11} {:>11} {:>11} {:>10} {:>10} | {:>8} {:>8} | {}\n",
+                                "scenario", "controller", "c[%]", "rate", "lag", "|theta|max°", "|x|max [m]", "|z|max [m]",
+                                "|F|max [N]", "|dF|max[N]", "solve µs", "max µs", "thesis");
+  out += std::string(150, '-') + "\n";
   for (const RunResult& r : runs) {
     const RunMetrics& m = r.metrics;
     const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
-    out += fmt::format("{:<8} {:<10} {:>5} | {:>12.4g} {:>12.4g} {:>12.4g} {:>11.4g} | {:>10} {:>9} | {}\n",
+    const bool thesis_setup = r.spec.rate_limit == 0.0 && r.spec.thruster_lag == 0.0;
+    out += fmt::format("{:<8} {:<16} {:>5} {:>6} {:>5} | {:>11.4g} {:>11.4g} {:>11.4g} {:>10.4g} {:>10.4g} | {:>8} {:>8} | {}\n",
                        r.spec.scenario.name, r.spec.ControllerName(),
-                       mpc ? fmt::format("{:g}", r.spec.certainty * 100) : "-", m.peak_abs_theta_deg, m.peak_abs_x_m,
-                       m.peak_abs_z_m, m.max_abs_thrust_n, Optional(m.solve_us_median), Optional(m.solve_us_max),
-                       ThesisFigure(r.spec));
+                       mpc ? fmt::format("{:g}", r.spec.certainty * 100) : "-",
+                       r.spec.rate_limit > 0 ? fmt::format("{:g}", r.spec.rate_limit) : "-",
+                       r.spec.thruster_lag > 0 ? fmt::format("{:g}", r.spec.thruster_lag) : "-", m.peak_abs_theta_deg,
+                       m.peak_abs_x_m, m.peak_abs_z_m, m.max_abs_thrust_n, m.max_rate_n, Optional(m.solve_us_median),
+                       Optional(m.solve_us_max), thesis_setup ? ThesisFigure(r.spec) : "(beyond the thesis)");
   }
   return out;
 }

@@ -150,6 +150,10 @@ class Emitter {
       lb.segment(j * qp.num_inputs, qp.num_inputs) = g_.input_lower - g_.trim.input;
       ub.segment(j * qp.num_inputs, qp.num_inputs) = g_.input_upper - g_.trim.input;
     }
+    if (g_.spec.rate_limit.size() > 0) {
+      Array(out, "kRateLimit", g_.spec.rate_limit.transpose(),
+            "Rate limit |F[k] − F[k−1]| per sample [input units] (docs/solver.md, \"Rate limits\").");
+    }
     Array(out, "kDeviationLower", lb.transpose(), "lb = tile(lower − F_trim) over the horizon [input units].");
     Array(out, "kDeviationUpper", ub.transpose(), "ub = tile(upper − F_trim) over the horizon [input units].");
     Array(out, "kHessian", qp.hessian, "Condensed Hessian H = Γᵀ Q̄ Γ + R̄ (eqs. 3.8/3.11), symmetric positive definite.");
@@ -182,6 +186,7 @@ class Emitter {
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
     out += "  p.deviation_lower = kDeviationLower;\n  p.deviation_upper = kDeviationUpper;\n";
+    if (g_.spec.rate_limit.size() > 0) out += "  p.rate_limit = kRateLimit;\n";
     out += "  p.hessian = kHessian;\n  p.hessian_inverse = kHessianInverse;\n";
     out += "  p.state_map = kStateMap;\n  p.reference_map = kReferenceMap;\n";
     out += fmt::format("  p.preview_map = {};\n", qp.num_previewed > 0 ? "kPreviewMap" : "nullptr");

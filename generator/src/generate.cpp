@@ -28,7 +28,7 @@ void AppendBits(std::string& out, const Eigen::MatrixXd& m) {
 GeneratedController Generate(const ControllerSpec& spec) {
   GeneratedController g;
   g.spec = spec;
-  g.model = FindModel(spec.model_name);
+  g.model = FindModel(spec.model_name, spec.thruster_time_constant);
   const int nu = g.model.num_inputs;
 
   g.input_lower = spec.input_lower;
@@ -44,8 +44,15 @@ GeneratedController Generate(const ControllerSpec& spec) {
                                               g.model.name, spec.source_path));
     }
   }
-  g.trim = FindTrim(g.model, spec.operating_state, g.input_lower, g.input_upper);
-  g.continuous = g.model.linearize(spec.operating_state, g.trim.input, Eigen::VectorXd::Zero(g.model.num_disturbances));
+  if (spec.thruster_time_constant > 0.0) {
+    // Trim the vehicle alone; at the equilibrium the thrusters deliver what they are commanded.
+    const ModelAdapter vehicle = FindModel(spec.model_name);
+    g.trim = FindTrim(vehicle, spec.operating_state.head(vehicle.num_states), g.input_lower, g.input_upper);
+    g.spec.operating_state.tail(nu) = g.trim.input;
+  } else {
+    g.trim = FindTrim(g.model, spec.operating_state, g.input_lower, g.input_upper);
+  }
+  g.continuous = g.model.linearize(g.spec.operating_state, g.trim.input, Eigen::VectorXd::Zero(g.model.num_disturbances));
   g.discrete = DiscretizeZeroOrderHold(g.continuous, spec.sample_time);
   for (int i : spec.disabled_inputs) g.discrete.input.col(i).setZero();
 
@@ -80,7 +87,7 @@ GeneratedController Generate(const ControllerSpec& spec) {
   if (spec.offset_free) {
     Eigen::MatrixXd input_matrix = g.continuous.input;
     for (int i : spec.disabled_inputs) input_matrix.col(i).setZero();
-    g.offset_free = DesignOffsetFree(spec, g.model, g.continuous, input_matrix, g.discrete);
+    g.offset_free = DesignOffsetFree(g.spec, g.model, g.continuous, input_matrix, g.discrete);
     AddOffsetFreeTerms(*g.offset_free, spec, g.discrete, g.qp);
   }
 

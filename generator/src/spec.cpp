@@ -275,11 +275,18 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
 
   // [model]
   const toml::table* model_table = r.Table("model", true);
-  r.RejectUnknownKeys(*model_table, "model", {"name"});
+  r.RejectUnknownKeys(*model_table, "model", {"name", "thruster_time_constant"});
   spec.model_name = r.String(model_table, "model", "name", nullptr);
+  const double no_lag = 0.0;
+  spec.thruster_time_constant = r.Number(model_table, "model", "thruster_time_constant", &no_lag,
+                                         "give the thrusters' first-order time constant in seconds, e.g. 0.1");
+  if (spec.thruster_time_constant < 0.0) {
+    Fail(path, "[model].thruster_time_constant", fmt::format("must be positive, got {}", spec.thruster_time_constant),
+         "give the time constant in seconds, or drop the key for ideal thrusters");
+  }
   ModelAdapter model;
   try {
-    model = FindModel(spec.model_name);
+    model = FindModel(spec.model_name, spec.thruster_time_constant);
   } catch (const std::invalid_argument&) {
     Fail(path, "[model].name", fmt::format("unknown model \"{}\"", spec.model_name),
          fmt::format("use one of the registered models ({})", models::kModelNames));
@@ -346,7 +353,14 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   spec.input_lower = model.input_lower;
   spec.input_upper = model.input_upper;
   if (const toml::table* inputs = r.Table("inputs", false)) {
-    r.RejectUnknownKeys(*inputs, "inputs", {"lower", "upper", "disabled"});
+    r.RejectUnknownKeys(*inputs, "inputs", {"lower", "upper", "disabled", "rate_limit"});
+    if (const toml::node* n = inputs->get("rate_limit")) {
+      spec.rate_limit = r.SignalVector(*n, "[inputs].rate_limit", model.inputs, true, 0.0, "input");
+      if (!(spec.rate_limit.array() > 0.0).all()) {
+        Fail(path, "[inputs].rate_limit", fmt::format("every rate limit must be positive, got [{}]", fmt::join(spec.rate_limit, ", ")),
+             "give the largest thrust change per sample, e.g. rate_limit = 25.0");
+      }
+    }
     if (const toml::node* n = inputs->get("lower")) spec.input_lower = r.SignalVector(*n, "[inputs].lower", model.inputs, true, 0.0, "input");
     if (const toml::node* n = inputs->get("upper")) spec.input_upper = r.SignalVector(*n, "[inputs].upper", model.inputs, true, 0.0, "input");
     if (const toml::node* n = inputs->get("disabled")) spec.disabled_inputs = r.SignalList(*n, "[inputs].disabled", model.inputs, "input");

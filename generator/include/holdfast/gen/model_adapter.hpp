@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "holdfast/models/thruster_lag.hpp"
+
 namespace holdfast::gen {
 
 /// Continuous-time first-order model about (x_p, u_p, w_p), in deviation coordinates:
@@ -97,7 +99,35 @@ ModelAdapter MakeModelAdapter(const Model& model) {
   return a;
 }
 
-/// The registered model called `name`. Throws std::invalid_argument listing the known names.
-ModelAdapter FindModel(const std::string& name);
+/// The model with first-order thruster dynamics in front (models/thruster_lag.hpp): states
+/// [x; F_delivered], input the thrust command. The delivered-thrust states are named
+/// "<input>_delivered" and count as velocity states (an equilibrium has Ḟ = 0).
+template <typename Model>
+ModelAdapter WithThrusterLag(const ModelAdapter& base, const Model& model, double time_constant) {
+  const models::LaggedThrusters<Model> lagged(model, time_constant);
+  ModelAdapter a = base;
+  a.summary = base.summary + ", with first-order thruster lag";
+  a.num_states = base.num_states + base.num_inputs;
+  for (const Signal& input : base.inputs) {
+    a.states.push_back({input.name + "_delivered", input.unit, "thrust delivered by " + input.name});
+    a.velocity_state.push_back(true);
+    a.angle_state.push_back(false);
+  }
+  a.derivative = [lagged](const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+    using Lagged = models::LaggedThrusters<Model>;
+    const typename Lagged::template State<double> xs = x;
+    const typename Lagged::template Input<double> us = u;
+    const typename Lagged::template Disturbance<double> ws = w;
+    return Eigen::VectorXd(lagged.Derivative(xs, us, ws));
+  };
+  a.linearize = [lagged](const Eigen::VectorXd& x, const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+    return LinearizeByAutoDiff(lagged, x, u, w);
+  };
+  return a;
+}
+
+/// The registered model called `name`, with a thruster lag when `thruster_time_constant` > 0.
+/// Throws std::invalid_argument listing the known names.
+ModelAdapter FindModel(const std::string& name, double thruster_time_constant = 0.0);
 
 }  // namespace holdfast::gen

@@ -31,6 +31,7 @@ struct ControllerSpec {
   ScalarType scalar = ScalarType::kDouble;
 
   std::string model_name;        ///< a name known to models/registry.hpp
+  double thruster_time_constant = 0.0;  ///< > 0: predict with first-order thruster lag [s]
 
   Eigen::VectorXd operating_state;   ///< x_p, linearisation state [model state units]
   double sample_time = 0.0;          ///< Ts [s]
@@ -44,6 +45,7 @@ struct ControllerSpec {
   Eigen::VectorXd input_lower;       ///< absolute actuator bounds [input units]
   Eigen::VectorXd input_upper;
   std::vector<int> disabled_inputs;  ///< inputs fixed at 0 (failed or unused actuators)
+  Eigen::VectorXd rate_limit;        ///< |F[k] − F[k−1]| per sample [input units]; empty: none
 
   std::vector<int> previewed_channels;  ///< disturbance channels the controller is told about
 

@@ -12,8 +12,13 @@
 /// - `thrust` is always finite and within the absolute input bounds [input_lower, input_upper].
 /// - kInvalidInput when a state, reference or preview entry is non-finite or larger in
 ///   magnitude than kSignalLimit, or when the solver rejects the data: then `thrust` is the
-///   trim thrust F_trim (the equilibrium at the operating point, clamped to the bounds) and the
-///   warm start is forgotten.
+///   trim thrust F_trim (the equilibrium at the operating point) clamped to the bounds and, with a
+///   rate limit, to within the rate limit of the previous thrust; the warm start is forgotten.
+/// - Rate limits (when the spec gives [inputs].rate_limit Δ): the returned thrust satisfies
+///   |F[k] − F[k−1]| ≤ Δ exactly, because stage 0 of the QP is boxed by F[k−1] ± Δ; stage j of
+///   the plan is boxed by the reachable set F[k−1] ± (j+1)Δ (docs/solver.md, "Rate limits").
+///   F[k−1] is the thrust this step returned last time (the trim after MpcReset()); a caller
+///   whose actuators did something else writes it into Workspace::previous_thrust.
 /// - kMaxIterations: the solver hit a cap; `thrust` comes from the best feasible iterate and
 ///   StepInfo::optimality bounds its distance to the optimum. Safe to apply.
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
@@ -62,7 +67,10 @@ struct MpcProblem {
     DecisionVector linear;         ///< f of the last step
     DecisionVector solution;       ///< U* of the last step
     DecisionVector warm_start;     ///< shifted previous solution
+    DecisionVector lower, upper;   ///< the bounds of the last step's QP (deviation from trim)
     bool has_solution = false;     ///< whether `solution` may seed the next step
+    InputVector previous_thrust = InputVector::Zero();  ///< F[k−1], absolute (rate limits)
+    bool has_previous_thrust = false;                   ///< false: F[k−1] = F_trim
     // Offset-free state (unused when Nd = 0).
     StateVector state_estimate = StateVector::Zero();                                    ///< x̂ − x_p
     Eigen::Matrix<Scalar, Nd, 1> disturbance_estimate = Eigen::Matrix<Scalar, Nd, 1>::Zero();  ///< d̂
@@ -77,6 +85,7 @@ struct MpcProblem {
   const Scalar* input_upper = nullptr;
   const Scalar* deviation_lower = nullptr;   ///< lb = tile(lower − F_trim) (Nu·N)
   const Scalar* deviation_upper = nullptr;   ///< ub (Nu·N)
+  const Scalar* rate_limit = nullptr;        ///< Δ per sample (Nu), nullptr: no rate limit
   const Scalar* hessian = nullptr;           ///< H (Nu·N × Nu·N)
   const Scalar* hessian_inverse = nullptr;   ///< H⁻¹
   const Scalar* state_map = nullptr;         ///< Fx (Nu·N × Nx)
@@ -111,12 +120,37 @@ bool WithinSignalLimit(const Eigen::MatrixBase<Derived>& v) noexcept {
   return true;
 }
 
+template <typename Scalar>
+Scalar Clamp(Scalar value, Scalar low, Scalar high) noexcept {
+  return value < low ? low : (value > high ? high : value);
+}
+
+/// Bounds of the thrust at stage `stage` (0-based) relative to the previous thrust.
 template <typename Problem>
-void SafeThrust(const Problem& p, typename Problem::InputVector& thrust) noexcept {
-  for (int i = 0; i < Problem::kNumInputs; ++i) {
-    const auto value = p.trim_input[i];
-    thrust(i) = value < p.input_lower[i] ? p.input_lower[i] : (value > p.input_upper[i] ? p.input_upper[i] : value);
+void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, int stage,
+                 typename Problem::Scalar& low, typename Problem::Scalar& high) noexcept {
+  using Scalar = typename Problem::Scalar;
+  low = p.input_lower[i];
+  high = p.input_upper[i];
+  if (p.rate_limit != nullptr) {
+    const Scalar previous = w.has_previous_thrust ? w.previous_thrust(i) : p.trim_input[i];
+    const Scalar reach = Scalar(stage + 1) * p.rate_limit[i];
+    if (previous - reach > low) low = previous - reach;
+    if (previous + reach < high) high = previous + reach;
   }
+}
+
+template <typename Problem>
+void SafeThrust(const Problem& p, typename Problem::Workspace& w, typename Problem::InputVector& thrust) noexcept {
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    typename Problem::Scalar low, high;
+    StageBounds(p, w, i, 0, low, high);
+    thrust(i) = Clamp(p.trim_input[i], low, high);
+  }
+  w.previous_thrust = thrust;
+  w.has_previous_thrust = true;
+  w.has_solution = false;
+  w.has_estimate = false;
 }
 
 }  // namespace detail
@@ -126,6 +160,7 @@ template <typename Workspace>
 void MpcReset(Workspace& workspace) noexcept {
   workspace.has_solution = false;
   workspace.has_estimate = false;
+  workspace.has_previous_thrust = false;
 }
 
 /// One controller sample (see the file comment for the contract).
@@ -146,9 +181,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
 
   if (!detail::WithinSignalLimit(x_measured) || !detail::WithinSignalLimit(x_reference) ||
       !detail::WithinSignalLimit(preview)) {
-    detail::SafeThrust(p, thrust);
-    w.has_solution = false;
-    w.has_estimate = false;
+    detail::SafeThrust(p, w, thrust);
     StepInfo info;
     info.status = SolveStatus::kInvalidInput;
     info.optimality = std::numeric_limits<double>::infinity();
@@ -205,6 +238,19 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
     warm = &w.warm_start;
   }
+  w.lower = DecisionMap(p.deviation_lower);
+  w.upper = DecisionMap(p.deviation_upper);
+  if (p.rate_limit != nullptr) {
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < Nu; ++i) {
+        Scalar low, high;
+        detail::StageBounds(p, w, i, j, low, high);
+        // Both intervals contain F[k−1] (it was returned within the bounds), so low ≤ high.
+        w.lower(j * Nu + i) = low - p.trim_input[i];
+        w.upper(j * Nu + i) = high - p.trim_input[i];
+      }
+    }
+  }
   const BoxQpData<Scalar, Nz> data =
       MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
   BoxQpSettings<Scalar> settings;
@@ -212,20 +258,21 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   settings.max_newton_iterations = p.max_newton_iterations;
   settings.max_gradient_iterations = p.max_gradient_iterations;
   const StepInfo info = SolveBoxQp<Scalar, Nz>(data, w.linear,
-                                               DecisionMap(p.deviation_lower), DecisionMap(p.deviation_upper), warm,
+                                               w.lower, w.upper, warm,
                                                settings, w.solver, w.solution);
   if (info.status == SolveStatus::kInvalidInput) {
-    detail::SafeThrust(p, thrust);
-    w.has_solution = false;
-    w.has_estimate = false;
+    detail::SafeThrust(p, w, thrust);
     return info;
   }
   w.has_solution = true;
   for (int i = 0; i < Nu; ++i) {
-    // Clamp: F_trim + lb can round one ulp past the absolute bound.
-    const Scalar value = p.trim_input[i] + w.solution(i);
-    thrust(i) = value < p.input_lower[i] ? p.input_lower[i] : (value > p.input_upper[i] ? p.input_upper[i] : value);
+    // Clamp: F_trim + lb can round one ulp past the absolute (or rate) bound.
+    Scalar low, high;
+    detail::StageBounds(p, w, i, 0, low, high);
+    thrust(i) = detail::Clamp(p.trim_input[i] + w.solution(i), low, high);
   }
+  w.previous_thrust = thrust;
+  w.has_previous_thrust = true;
   if constexpr (Nd > 0) {
     for (int i = 0; i < Nu; ++i) w.previous_input(i) = thrust(i) - p.trim_input[i];
     if constexpr (Np > 0) w.previous_preview = preview.col(0);
