@@ -420,12 +420,12 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   // [solver]
   const toml::table* solver = r.Table("solver", false);
   if (solver) r.RejectUnknownKeys(*solver, "solver", {"max_newton_iterations", "max_gradient_iterations", "tolerance"});
-  const long default_newton = 20, default_gradient = 400;
-  const double default_tolerance = spec.scalar == ScalarType::kDouble ? 1e-6 : 1e-2;
-  const long newton = r.Integer(solver, "solver", "max_newton_iterations", &default_newton, "give a count, e.g. 20");
-  const long gradient = r.Integer(solver, "solver", "max_gradient_iterations", &default_gradient, "give a count, e.g. 400");
-  if (newton < 0 || newton > kMaxSolverIterations) Fail(path, "[solver].max_newton_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, newton), "use e.g. 20");
-  if (gradient < 0 || gradient > kMaxSolverIterations) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 400");
+  const long default_newton = 80, default_gradient = 300;  // the runtime's BoxQpSettings defaults (docs/solver.md §5)
+  const double default_tolerance = spec.scalar == ScalarType::kDouble ? 1e-6 : 0.3;  // float: docs/solver.md §6
+  const long newton = r.Integer(solver, "solver", "max_newton_iterations", &default_newton, "give a count, e.g. 80");
+  const long gradient = r.Integer(solver, "solver", "max_gradient_iterations", &default_gradient, "give a count, e.g. 300");
+  if (newton < 0 || newton > kMaxSolverIterations) Fail(path, "[solver].max_newton_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, newton), "use e.g. 80");
+  if (gradient < 0 || gradient > kMaxSolverIterations) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 300");
   spec.max_newton_iterations = static_cast<int>(newton);
   spec.max_gradient_iterations = static_cast<int>(gradient);
   spec.tolerance = r.Number(solver, "solver", "tolerance", &default_tolerance, "give a tolerance in input units, e.g. 1e-6");
