@@ -68,23 +68,23 @@ template <typename Scalar, int Nz>
 }
 
 /// Default termination tolerance on the error bound [input units]: 1e-6 in double. In float the
-/// rounding of g alone makes the bound ≈ 1e-2 N on the thesis instances (docs/solver.md §6), so
-/// the float default is the smallest value it certifies reliably there.
+/// rounding of g alone keeps the computable bound at 0.1–0.2 N on the thesis instances although
+/// the actual error is ≤ 4e-2 N (docs/solver.md §6), so the float default is 0.3.
 template <typename Scalar>
 constexpr Scalar DefaultBoxQpTolerance() noexcept {
-  return sizeof(Scalar) >= sizeof(double) ? Scalar(1e-6) : Scalar(2e-1);
+  return sizeof(Scalar) >= sizeof(double) ? Scalar(1e-6) : Scalar(3e-1);
 }
 
-/// Solver settings. With the defaults the worst case is ≤ 750 Nz×Nz mat-vec equivalents for
-/// Nz = 60 (formula and measurement: docs/solver.md §5).
+/// Solver settings. With the defaults the worst case is ≤ 781 Nz×Nz mat-vec equivalents
+/// (formula and measurement: docs/solver.md §5).
 template <typename Scalar>
 struct BoxQpSettings {
   /// Stop when the certified bound on ‖U − U*‖₂ is at most this [input units]; > 0.
   Scalar tolerance = DefaultBoxQpTolerance<Scalar>();
   /// Cap on active-set (Newton) iterations over all phases, ≥ 0; 0 disables Phase 2 and the
   /// Newton attempts of Phase 3 (Phase 1 still runs). One iteration adds or drops one bound
-  /// (also while starting from a warm start's set): ≤ 2·Nz² multiply-adds for an add, ≤ 9·Nz²
-  /// for a drop, and there are never more drops than adds. The thesis recovery QPs need ≤ 66.
+  /// (also while starting from a warm start's set): ≤ 2·Nz² multiply-adds for an add, ≤ 9.5·Nz²
+  /// for a drop, and there are never more drops than adds. The thesis recovery QPs need ≤ 61.
   int max_newton_iterations = 80;
   /// Cap on fast-gradient iterations (one Nz×Nz mat-vec each), ≥ 0.
   int max_gradient_iterations = 300;
@@ -396,12 +396,11 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
       const Scalar sign = side(i) < 0 ? Scalar(1) : Scalar(-1);
       const Scalar lambda = sign * w.multipliers(p);
       const Scalar rate = -sign * w.direction(p) * sigma;  // dλ_i/dτ
-      if (rate < Scalar(0)) {
-        const Scalar reach = (lambda > Scalar(0) ? lambda : Scalar(0)) / -rate;
-        if (reach < tau) {
-          tau = reach;
-          blocking = p;
-        }
+      // λ_i reaches 0 at λ_i / −rate; compare without dividing (divide only on a new minimum).
+      const Scalar lambda_plus = lambda > Scalar(0) ? lambda : Scalar(0);
+      if (rate < Scalar(0) && lambda_plus < tau * -rate) {
+        tau = lambda_plus / -rate;
+        blocking = p;
       }
     }
     ++iterations;
