@@ -53,29 +53,32 @@ OffsetFreeDesign DesignOffsetFree(const ControllerSpec& spec, const ModelAdapter
                                             spec.source_path, d.observer_spectral_radius));
   }
 
-  // Target: minimum-norm δu_s balancing the velocity rows at the reference.
-  std::vector<int> rows;
+  // Target: the steady state of the continuous model with the tracked states (those Q weighs)
+  // at the reference: solve Ac δx_s + Bc δu_s + Wc (d̂, w) + c = 0 for the untracked states
+  // (velocities, delivered thrust) and δu_s, least squares then minimum norm (roll, which no
+  // thruster reaches, is left to the least-squares residual).
+  std::vector<int> tracked, untracked;
   for (int i = 0; i < nx; ++i) {
-    if (model.velocity_state[static_cast<size_t>(i)]) rows.push_back(i);
+    const bool weighted = spec.state_weight.row(i).cwiseAbs().maxCoeff() > 0.0 || spec.state_weight.col(i).cwiseAbs().maxCoeff() > 0.0;
+    (weighted ? tracked : untracked).push_back(i);
   }
-  const int nv = static_cast<int>(rows.size());
-  Eigen::MatrixXd Bv(nv, input_matrix.cols()), Av(nv, nx), Wd(nv, nd), Wp(nv, static_cast<int>(spec.previewed_channels.size()));
-  Eigen::VectorXd cv(nv);
-  for (int k = 0; k < nv; ++k) {
-    const int i = rows[static_cast<size_t>(k)];
-    Bv.row(k) = input_matrix.row(i);
-    Av.row(k) = continuous.state.row(i);
-    for (int c = 0; c < nd; ++c) Wd(k, c) = continuous.disturbance(i, d.channels[static_cast<size_t>(c)]);
-    for (int c = 0; c < Wp.cols(); ++c) Wp(k, c) = continuous.disturbance(i, spec.previewed_channels[static_cast<size_t>(c)]);
-    cv(k) = continuous.affine(i);
-  }
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(Bv);
+  const int nu = static_cast<int>(input_matrix.cols());
+  const int nf = static_cast<int>(untracked.size());
+  const int np = static_cast<int>(spec.previewed_channels.size());
+  Eigen::MatrixXd K(nx, nf + nu);
+  for (int k = 0; k < nf; ++k) K.col(k) = continuous.state.col(untracked[static_cast<size_t>(k)]);
+  K.rightCols(nu) = input_matrix;
+  Eigen::MatrixXd Wd(nx, nd), Wp(nx, np), Ar = Eigen::MatrixXd::Zero(nx, nx);
+  for (int c = 0; c < nd; ++c) Wd.col(c) = continuous.disturbance.col(d.channels[static_cast<size_t>(c)]);
+  for (int c = 0; c < np; ++c) Wp.col(c) = continuous.disturbance.col(spec.previewed_channels[static_cast<size_t>(c)]);
+  for (int i : tracked) Ar.col(i) = continuous.state.col(i);  // only the tracked part of δx_ref enters
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(K);
   cod.setThreshold(1e-10);
-  const Eigen::MatrixXd pinv = cod.pseudoInverse();
+  const Eigen::MatrixXd pinv = cod.pseudoInverse().bottomRows(nu);
   d.target_disturbance = -pinv * Wd;
   d.target_preview = -pinv * Wp;
-  d.target_reference = -pinv * Av;
-  d.target_constant = -pinv * cv;
+  d.target_reference = -pinv * Ar;
+  d.target_constant = -pinv * continuous.affine;
   return d;
 }
 

@@ -96,5 +96,37 @@ TEST_CASE("Closed loop: surge peaks agree with the thesis where its set-up deter
   CHECK(last(1) == doctest::Approx(-10.0).epsilon(0.01));
 }
 
+TEST_CASE("Closed loop: offset-free MPC without preview beats PILIM 3x and settles with zero pose error") {
+  for (const Scenario& s : {PitchScenario(), SurgeScenario()}) {
+    CAPTURE(s.name);
+    const bool pitch = s.name == "pitch";
+    const RunResult pilim = Run(s, ControllerKind::kPilim, 0.0);
+    const RunResult none = Run(s, ControllerKind::kMpcOffsetFree, 0.0);
+    const auto peak = [&](const RunResult& r) { return pitch ? r.metrics.peak_abs_theta_deg : r.metrics.peak_abs_x_m; };
+    CHECK(peak(none) * 3.0 < peak(pilim));
+    // Integral action through d̂: the offset decays to rounding (1e-6 is the issue's bar).
+    CHECK(none.metrics.final_pose_error < 1e-6);
+    CHECK(none.metrics.capped_samples == 0);
+    // With full preview it stays within 10 % of the plain MPC's peak.
+    const RunResult full = Run(s, ControllerKind::kMpcOffsetFree, 1.0);
+    const RunResult plain = Run(s, ControllerKind::kMpc, 1.0);
+    CHECK(peak(full) <= 1.1 * peak(plain));
+  }
+}
+
+TEST_CASE("Closed loop: with a 25 N rate limit and a 0.1 s thruster lag no input violates a bound") {
+  for (const Scenario& s : {PitchScenario(), SurgeScenario()}) {
+    for (ControllerKind kind : {ControllerKind::kMpc, ControllerKind::kMpcOffsetFree, ControllerKind::kPilim}) {
+      CAPTURE(s.name);
+      CAPTURE(static_cast<int>(kind));
+      const RunResult run = RunClosedLoop(RunSpec{s, kind, 0.0, 100, kGeneratedRateLimit, kGeneratedThrusterLag});
+      CHECK(run.metrics.max_abs_thrust_n <= 50.0);
+      CHECK(run.metrics.max_rate_n <= kGeneratedRateLimit + 1e-12);  // one rounding of F ± 25 N
+      CHECK(run.metrics.invalid_samples == 0);
+      if (kind == ControllerKind::kMpcOffsetFree) CHECK(run.metrics.final_pose_error < 1e-6);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace holdfast::validation

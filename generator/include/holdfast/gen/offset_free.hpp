@@ -7,8 +7,10 @@
 /// where w is the previewed part (the caller's c·w) and d the residual the preview misses, so the
 /// two are never counted twice. A steady-state Kalman filter (DARE on the dual) estimates (x, d)
 /// from the measured state; a target calculation gives the steady input δu_s that holds the
-/// reference against d̂ and the last previewed sample:
-///   Bc_ν δu_s = −(Ac_ν δx_ref + Wc_ν,d d̂ + Wc_ν,p w_{N−1} + c_ν)        (minimum-norm solution)
+/// tracked states (those Q weighs: the pose) at the reference against d̂ and the last previewed
+/// sample, the other states (velocities, delivered thrust) free:
+///   Ac δx_s + Bc δu_s + Wc,d d̂ + Wc,p w_{N−1} + c = 0,  δx_s,tracked = δx_ref,tracked
+/// (least squares, then minimum norm in (δx_s,free, δu_s))
 /// and the MPC penalises (δu_j − δu_s)ᵀ R (δu_j − δu_s). Under a constant disturbance the closed
 /// loop then settles with zero pose error.
 
