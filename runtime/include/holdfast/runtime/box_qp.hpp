@@ -99,7 +99,7 @@ struct BoxQpSettings {
   Scalar input_limit = Scalar(1e10);
 };
 
-/// Caller-owned scratch memory, (3·Nz² + 18·Nz)·sizeof(Scalar) + 5·Nz bytes: 95 KB for Nz = 60 in
+/// Caller-owned scratch memory, (3·Nz² + 19·Nz)·sizeof(Scalar) + 5·Nz bytes: 95 KB for Nz = 60 in
 /// double, 48 KB in float (static memory on a microcontroller). One per concurrent solver;
 /// nothing in it needs initialising and nothing persists between solves.
 template <typename Scalar, int Nz>
@@ -125,6 +125,7 @@ struct BoxQpWorkspace {
   Vector direction;          // M_AA⁻¹ M_{A,j}
   Vector step;               // M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j}
   Vector violation_floor;    // bound violations treated as rounding (16 ε (1 + |bound|))
+  Vector schur_diagonal;     // M_jj − ‖P_{j,:}‖²: the Schur complement of every candidate j
   Eigen::Matrix<Scalar, Nz, Nz> factor;       // R with RᵀR = M_AA (leading num_active block)
   Eigen::Matrix<Scalar, Nz, Nz> basis;        // P = M_{:,A} R⁻¹ (first num_active columns)
   Eigen::Matrix<Scalar, Nz, Nz> inverse_factor;  // T = R⁻¹ (upper triangular, leading block)
@@ -234,6 +235,8 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
     RotateColumns(w.basis, Nz, p, c, s);
     RotateColumns(w.inverse_factor, a, p, c, s);
   });
+  // The rotations keep the row norms of P; the dropped direction is now its last column.
+  w.schur_diagonal += w.basis.col(a - 1).cwiseAbs2();
   // T_new = (T Gᵀ) without row k and without its last column (the rotated row k is zero in exact
   // arithmetic); the strictly lower triangle is reset to exact zeros.
   for (int col = 0; col + 1 < a; ++col) {
@@ -275,6 +278,7 @@ void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   w.inverse_factor.row(a).head(a).setZero();
   w.inverse_factor(a, a) = inverse_d;
   w.basis.col(a) = w.step * inverse_d;
+  w.schur_diagonal -= w.basis.col(a).cwiseAbs2();
   w.active_index[static_cast<std::size_t>(a)] = j;
   ++w.num_active;
 }
@@ -305,6 +309,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   // Factor M_AA for the starting set by successive appends. Each append (and each start-up drop
   // below) costs what an iteration costs and is counted as one, so the cap bounds the work.
   w.num_active = 0;
+  w.schur_diagonal = data.inverse_hessian.diagonal();
   for (int i = 0; i < Nz; ++i) {
     if (side(i) == 0) continue;
     if (!budget_left()) {
@@ -362,14 +367,19 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   std::int8_t pending_side = 0;
   while (budget_left()) {
     if (pending < 0) {
-      // Most violated free bound; violations below the rounding floor count as satisfied.
+      // The free bound whose full step raises the dual objective most, violation² / Schur
+      // complement (a steepest-edge choice: far fewer drops than "most violated"). Violations
+      // below the rounding floor count as satisfied.
       Scalar worst = Scalar(0);
+      const Scalar tiny = std::numeric_limits<Scalar>::min();
       for (int i = 0; i < Nz; ++i) {
         const Scalar below = lb(i) - w.face_solution(i);
         const Scalar above = w.face_solution(i) - ub(i);
-        const Scalar violation = (below > above ? below : above) - w.violation_floor(i);
-        if (side(i) == 0 && violation > worst) {
-          worst = violation;
+        const Scalar violation = below > above ? below : above;
+        const Scalar schur_i = w.schur_diagonal(i) > tiny ? w.schur_diagonal(i) : tiny;
+        const Scalar score = violation * violation / schur_i;
+        if (side(i) == 0 && violation > w.violation_floor(i) && score > worst) {
+          worst = score;
           pending = i;
         }
       }
