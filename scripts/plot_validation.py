@@ -28,16 +28,21 @@ def column(rows, name, scale=1.0):
 
 
 def title_of(run_id):
+    """'pitch_mpc_offset_free_c050_rate25_lag0.1' -> 'pitch disturbance, offset-free MPC (c=50%), rate limit 25 N, lag 0.1 s'."""
     scenario, rest = run_id.split("_", 1)
-    if rest.startswith("mpc_c"):
-        label = f"MPC (c={int(rest[5:])}%)"
-    elif rest == "pilim":
-        label = "PILIM"
-    elif rest.startswith("mpc_offset_free_c"):
-        label = f"offset-free MPC (c={int(rest[len('mpc_offset_free_c'):])}%)"
-    else:
-        label = rest.replace("_", " ")
-    return f"{scenario} disturbance, {label}"
+    extras = []
+    parts = rest.split("_")
+    while parts and (parts[-1].startswith("rate") or parts[-1].startswith("lag")):
+        tail = parts.pop()
+        extras.insert(0, f"rate limit {tail[4:]} N" if tail.startswith("rate") else f"lag {tail[3:]} s")
+    certainty = None
+    if parts and parts[-1].startswith("c") and parts[-1][1:].isdigit():
+        certainty = int(parts.pop()[1:])
+    names = {"mpc": "MPC", "mpc_offset_free": "offset-free MPC", "pilim": "PILIM", "open_loop": "open loop"}
+    label = names.get("_".join(parts), "_".join(parts).replace("_", " "))
+    if certainty is not None:
+        label += f" (c={certainty}%)"
+    return ", ".join([f"{scenario} disturbance", label] + extras)
 
 
 def plot_run(out, run_id):
