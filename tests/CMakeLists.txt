@@ -15,7 +15,7 @@ function(holdfast_add_test name)
   doctest_discover_tests(${name})
 endfunction()
 
-foreach(dir models generator runtime generated examples)
+foreach(dir models generator runtime generated examples targets fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
