@@ -446,6 +446,90 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   return bound <= settings.tolerance ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
 }
 
+/// Phase 2a: the QP on the warm start's face (U_A = b_A, A from workspace.state), solved once
+/// through the smaller of two factorisations: H_FF U_F = −(f + H_{:,A} b_A)_F when |F| ≤ |A|,
+/// else U = U_unc + M_{:,A} M_AA⁻¹ (b_A − U_unc,A); attempted only when that block is at most
+/// (Nz/3)×(Nz/3): ≤ (Nz/3)³/3 + 2·Nz² multiply-adds plus the certificate. If the point satisfies the KKT
+/// conditions (free variables inside the box, multipliers of the right sign) and certifies, the
+/// solve is done (returns true); otherwise the caller runs the dual active set from scratch.
+/// Uses workspace.factor, row and active_index as scratch.
+template <typename Scalar, int Nz>
+bool TryWarmFace(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+                 const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub, Scalar tol,
+                 BoxQpWorkspace<Scalar, Nz>& w, SolveInfo& info) noexcept {
+  const auto side = [&](int i) -> std::int8_t { return w.state[static_cast<std::size_t>(i)]; };
+  const auto bound_of = [&](int i) -> Scalar { return side(i) < 0 ? lb(i) : ub(i); };
+  int num_active = 0;
+  for (int i = 0; i < Nz; ++i) num_active += side(i) != 0 ? 1 : 0;
+  const int num_free = Nz - num_active;
+  const bool primal = num_free <= num_active;
+  const int size = primal ? num_free : num_active;
+  // Only worth it while the block is small: a wrong guess then costs ≈ 3 mat-vecs. Mid-size
+  // faces (a ≈ Nz/2) would cost as much as the dual active set itself.
+  if (size > Nz / 3) return false;
+  ++info.newton_iterations;
+  int p = 0;
+  if (primal) {
+    w.scratch = f;  // f + H_{:,A} b_A
+    for (int i = 0; i < Nz; ++i) {
+      if (side(i) != 0) {
+        w.scratch += bound_of(i) * data.hessian.col(i);
+      } else {
+        w.active_index[static_cast<std::size_t>(p++)] = i;
+      }
+    }
+  } else {
+    for (int i = 0; i < Nz; ++i) {
+      if (side(i) != 0) w.active_index[static_cast<std::size_t>(p++)] = i;
+    }
+  }
+  const Scalar* matrix = primal ? data.hessian.data() : data.inverse_hessian.data();
+  for (int col = 0; col < size; ++col) {
+    const int j = w.active_index[static_cast<std::size_t>(col)];
+    w.row(col) = primal ? -w.scratch(j) : bound_of(j) - w.unconstrained(j);
+    for (int r = col; r < size; ++r) {  // lower triangle, column col
+      w.factor(r, col) = matrix[static_cast<std::ptrdiff_t>(j) * Nz + w.active_index[static_cast<std::size_t>(r)]];
+    }
+  }
+  if (!CholeskyLowerInPlace(w.factor, size)) return false;
+  CholeskyLowerSolveInPlace(w.factor, size, w.row);
+  if (!w.row.head(size).allFinite()) return false;
+  if (primal) {
+    w.face_gradient = w.scratch;  // g = f + H_{:,A} b_A + H_{:,F} U_F, a complete computed gradient
+    for (int i = 0; i < Nz; ++i) {
+      if (side(i) != 0) w.face_solution(i) = bound_of(i);
+    }
+    for (int col = 0; col < size; ++col) {
+      const int j = w.active_index[static_cast<std::size_t>(col)];
+      w.face_solution(j) = w.row(col);
+      w.face_gradient += w.row(col) * data.hessian.col(j);
+    }
+  } else {
+    w.face_solution = w.unconstrained;
+    for (int col = 0; col < size; ++col) {
+      w.face_solution += w.row(col) * data.inverse_hessian.col(w.active_index[static_cast<std::size_t>(col)]);
+    }
+    w.face_gradient.setZero();  // g_F = 0 and g_A = M_AA⁻¹ (b_A − U_unc,A), for the sign test only
+    for (int col = 0; col < size; ++col) {
+      const int j = w.active_index[static_cast<std::size_t>(col)];
+      w.face_solution(j) = bound_of(j);
+      w.face_gradient(j) = w.row(col);
+    }
+  }
+  bool kkt = true;
+  for (int i = 0; i < Nz; ++i) {
+    const Scalar g = w.face_gradient(i);
+    const Scalar u = w.face_solution(i);
+    const std::int8_t s = side(i);
+    kkt &= s == 0 ? (u >= lb(i)) & (u <= ub(i)) : !(lb(i) < ub(i)) || (s < 0 ? g >= Scalar(0) : g <= Scalar(0));
+  }
+  if (!kkt) return false;
+  const Scalar bound = primal ? BoundFromGradient<Scalar, Nz>(data, w.face_solution, w.face_gradient, lb, ub, tol, w)
+                              : Certify<Scalar, Nz>(data, f, w.face_solution, lb, ub, tol, w.face_gradient, w);
+  ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+  return bound <= tol;
+}
+
 template <typename Scalar, int Nz>
 void SafeOutput(const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub, Scalar limit,
                 Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
@@ -520,8 +604,9 @@ ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorR
 /// @param lower       lb (dim Nz), finite, lower ≤ upper; lb_i = ub_i fixes U_i.
 /// @param upper       ub (dim Nz).
 /// @param warm_start  nullptr, or a guess of U* (dim Nz), e.g. the previous solution shifted by one
-///                    stage; only its active set (entries at or beyond a bound) is used, and only
-///                    when −M f is not already feasible.
+///                    stage. Only its active set (entries at or beyond a bound) is used, and only
+///                    when −M f is not already feasible: if that face is optimal the solve ends
+///                    after one small factorisation; otherwise it costs ≈ 3 mat-vecs extra.
 /// @param settings    caps and tolerance (BoxQpSettings).
 /// @param workspace   caller-owned scratch; one per concurrent solve.
 /// @param solution    output U (dim Nz); may be the same object as *warm_start.
@@ -596,12 +681,19 @@ template <typename Scalar, int Nz>
     }
     result = w.best_bound <= tol ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
   } else {
-    // Phase 2: dual active set from the warm start's active set, else from U_unc (empty set).
-    if (warm_start == nullptr) {
+    // Phase 2a: if the warm start's face is the optimal one, one small factorisation proves it.
+    const bool warm_face_optimal =
+        warm_start != nullptr && settings.max_newton_iterations > 0 &&
+        detail::TryWarmFace<Scalar, Nz>(data, linear, lower, upper, tol, w, info);
+    if (warm_face_optimal) {
+      result = ActiveSetResult::kCertified;
+    } else {
+      // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
+      // set instead was measured slower on every recovery instance (docs/solver.md §4).
       w.state.fill(0);
+      result = detail::RunDualActiveSet<Scalar, Nz>(data, linear, lower, upper, settings,
+                                                    settings.max_newton_iterations, w, info);
     }
-    result = detail::RunDualActiveSet<Scalar, Nz>(data, linear, lower, upper, settings,
-                                                  settings.max_newton_iterations, w, info);
   }
   if (result != ActiveSetResult::kCertified && !(w.best_bound < std::numeric_limits<Scalar>::infinity())) {
     // Phase 2 did not run (Newton cap 0) or broke down: start Phase 3 from a certified projection.

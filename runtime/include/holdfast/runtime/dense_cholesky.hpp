@@ -1,17 +1,64 @@
 #pragma once
 /// @file
 /// Updatable Cholesky factor A = RᵀR (R upper triangular, the leading `size`×`size` block of a
-/// fixed-capacity column-major matrix): solves, append a row/column, delete a row/column.
+/// fixed-capacity column-major matrix): factorise, solve, append a row/column, delete one.
 /// No heap, no temporaries: every inner operation is a dot product or an axpy over contiguous
 /// column segments, so it vectorises and never needs Eigen's stack/heap scratch buffers.
 ///
-/// Flops: 2·size² per solve, O(size) per append (given R⁻ᵀc), O(size²) per delete.
+/// Flops: size³/3 per factorisation, 2·size² per solve, O(size) per append (given R⁻ᵀc),
+/// O(size²) per delete.
 
 #include <cmath>
 
 #include <Eigen/Core>
 
 namespace holdfast::runtime {
+
+/// One-shot factorisation A = L Lᵀ in place, for a block gathered once (not updated): on entry
+/// the lower triangle (diagonal included) of the leading size×size block holds A; on success it
+/// holds L (size³/3 flops; the strict upper triangle is not touched). Right-looking, so the
+/// inner loops are independent axpys over contiguous columns (no dependency chain). Returns
+/// false when a pivot is not positive (not numerically positive definite, or NaN); a nearly
+/// singular block shows up as a huge or non-finite solution, which the caller must reject.
+template <typename Scalar, int Capacity>
+[[nodiscard]] bool CholeskyLowerInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& a, int size) noexcept {
+  using std::sqrt;
+  Scalar* const data = a.data();
+  for (int k = 0; k < size; ++k) {
+    Scalar* const col_k = data + static_cast<std::ptrdiff_t>(k) * Capacity;
+    const Scalar pivot = col_k[k];  // A_kk minus the updates of columns 0..k−1
+    if (!(pivot > Scalar(0))) return false;
+    const Scalar diagonal = sqrt(pivot);
+    const Scalar inverse = Scalar(1) / diagonal;
+    col_k[k] = diagonal;
+    for (int i = k + 1; i < size; ++i) col_k[i] *= inverse;
+    for (int j = k + 1; j < size; ++j) {
+      Scalar* const col_j = data + static_cast<std::ptrdiff_t>(j) * Capacity;
+      const Scalar ljk = col_k[j];
+      for (int i = j; i < size; ++i) col_j[i] -= ljk * col_k[i];
+    }
+  }
+  return true;
+}
+
+/// Solves L Lᵀ x = b in place with the factor of CholeskyLowerInPlace.
+template <typename Scalar, int Capacity>
+void CholeskyLowerSolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& l, int size,
+                               Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+  const Scalar* const data = l.data();
+  for (int j = 0; j < size; ++j) {  // L y = b, column-oriented
+    const Scalar* const col_j = data + static_cast<std::ptrdiff_t>(j) * Capacity;
+    const Scalar yj = b(j) / col_j[j];
+    b(j) = yj;
+    for (int i = j + 1; i < size; ++i) b(i) -= yj * col_j[i];
+  }
+  for (int j = size - 1; j >= 0; --j) {  // Lᵀ x = y, dot products with contiguous columns
+    const Scalar* const col_j = data + static_cast<std::ptrdiff_t>(j) * Capacity;
+    Scalar sum = b(j);
+    for (int i = j + 1; i < size; ++i) sum -= col_j[i] * b(i);
+    b(j) = sum / col_j[j];
+  }
+}
 
 /// Solves Rᵀ y = b in place (row-oriented: dot products of contiguous columns).
 template <typename Scalar, int Capacity>
