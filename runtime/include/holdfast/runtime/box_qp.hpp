@@ -75,7 +75,7 @@ constexpr Scalar DefaultBoxQpTolerance() noexcept {
   return sizeof(Scalar) >= sizeof(double) ? Scalar(1e-6) : Scalar(3e-1);
 }
 
-/// Solver settings. With the defaults the worst case is ≤ 781 Nz×Nz mat-vec equivalents
+/// Solver settings. With the defaults the worst case is ≤ 786 Nz×Nz mat-vec equivalents
 /// (formula and measurement: docs/solver.md §5).
 template <typename Scalar>
 struct BoxQpSettings {
