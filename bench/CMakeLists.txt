@@ -17,3 +17,12 @@ target_link_libraries(holdfast-bench PRIVATE holdfast::runtime holdfast::warning
 target_compile_options(holdfast-bench PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 target_compile_definitions(holdfast-bench PRIVATE
   HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# The generated koch2017 step end to end (forming f + solve), on the instances and closed-loop states.
+# The generated sources are compiled into the benchmark itself so they get the same
+# -O3 -march=native as the mat-vec unit they are measured in.
+add_executable(holdfast-bench-step bench_step.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp)
+target_link_libraries(holdfast-bench-step PRIVATE holdfast::runtime holdfast::models holdfast::warnings benchmark::benchmark)
+target_include_directories(holdfast-bench-step PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/generated)
+target_compile_options(holdfast-bench-step PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
+target_compile_definitions(holdfast-bench-step PRIVATE HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
