@@ -51,7 +51,7 @@ TEST_CASE("Cholesky append, delete and solve agree with a fresh factorisation") 
   int size = kCap;
   for (const int victim : {3, 0, 7, 5}) {
     const int k = victim < size ? victim : size - 1;
-    CholeskyDeleteInPlace(r, size, k, [&](int p, double c, double s) { RotateColumns(basis, kCap, p, c, s); });
+    CholeskyDeleteInPlace(r, size, k, [&](int p, double cosine, double sine) { RotateColumns(basis, kCap, p, cosine, sine); });
     kept.erase(kept.begin() + k);
     --size;
     Eigen::MatrixXd sub(size, size), csub(kCap, size);
