@@ -28,6 +28,7 @@ target_compile_options(holdfast_warnings INTERFACE
 add_subdirectory(runtime)     # holdfast_runtime  INTERFACE (Eigen only)
 add_subdirectory(models)      # holdfast_models   INTERFACE (Eigen only)
 add_subdirectory(generated)   # holdfast_generated_<controller>, links runtime only
+include(cmake/holdfastInstall.cmake)  # install/export runtime + controllers (find_package(holdfast))
 
 if(HOLDFAST_BUILD_GENERATOR)
   find_package(fmt REQUIRED)

@@ -8,5 +8,5 @@ target_compile_features(holdfast_runtime INTERFACE cxx_std_17)
 
 # Installed for firmware builds (cmake/holdfastInstall.cmake exports holdfastTargets as holdfast::).
 set_target_properties(holdfast_runtime PROPERTIES EXPORT_NAME runtime)
-install(TARGETS holdfast_runtime EXPORT holdfastTargets)
-install(DIRECTORY include/ DESTINATION include FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS holdfast_runtime EXPORT holdfastTargets COMPONENT holdfast_runtime)
+install(DIRECTORY include/ DESTINATION include COMPONENT holdfast_runtime FILES_MATCHING PATTERN "*.hpp")
