@@ -370,16 +370,19 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
       // The free bound whose full step raises the dual objective most, violation² / Schur
       // complement (a steepest-edge choice: far fewer drops than "most violated"). Violations
       // below the rounding floor count as satisfied.
-      Scalar worst = Scalar(0);
+      // Scores v²/s are compared as v_i²·s_best > v_best²·s_i (no division in the scan).
+      Scalar best_square = Scalar(0);  // v_best²
+      Scalar best_schur = Scalar(1);   // s_best
       const Scalar tiny = std::numeric_limits<Scalar>::min();
       for (int i = 0; i < Nz; ++i) {
         const Scalar below = lb(i) - w.face_solution(i);
         const Scalar above = w.face_solution(i) - ub(i);
         const Scalar violation = below > above ? below : above;
         const Scalar schur_i = w.schur_diagonal(i) > tiny ? w.schur_diagonal(i) : tiny;
-        const Scalar score = violation * violation / schur_i;
-        if (side(i) == 0 && violation > w.violation_floor(i) && score > worst) {
-          worst = score;
+        const Scalar square = violation * violation;
+        if (side(i) == 0 && violation > w.violation_floor(i) && square * best_schur > best_square * schur_i) {
+          best_square = square;
+          best_schur = schur_i;
           pending = i;
         }
       }
