@@ -1,0 +1,129 @@
+# Onboard-target checks (docs/targets.md). For each target the installed package is built with its
+# cmake/toolchains file, the test images are built against it as a firmware project would
+# (find_package(holdfast)), run (qemu-system-arm for Cortex-M7/M4, qemu-arm / qemu-aarch64 for
+# ARM Linux) and compared bit for bit with the host; plus the symbol check, float vs double, the
+# firmware consumer example and the report. Driver: targets.py. Report into docs: scripts/targets.
+#
+# Tests: targets_package_<t>, targets_image_<t>, targets_symbols_<t>, targets_run_<t>_<controller>
+# for t in host m7 m4 armhf aarch64; targets_float_vs_double, targets_consumer, targets_report.
+# A target whose cross tools are absent gets one targets_<t>_skipped test that says so (SKIPPED).
+
+find_package(Python3 COMPONENTS Interpreter)
+
+# Host side, in the main build: the test vectors header and the instruction-count plugin.
+add_executable(holdfast-target-vectors vectors.cpp)
+target_link_libraries(holdfast-target-vectors PRIVATE holdfast::koch2017 holdfast::models holdfast::warnings)
+target_include_directories(holdfast-target-vectors PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+set(holdfast_vectors_dir ${CMAKE_CURRENT_BINARY_DIR}/vectors)
+file(GLOB holdfast_stress_files ${PROJECT_SOURCE_DIR}/tests/data/qp/stress_*.txt)
+add_custom_command(OUTPUT ${holdfast_vectors_dir}/stamp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${holdfast_vectors_dir}
+  COMMAND holdfast-target-vectors ${PROJECT_SOURCE_DIR}/tests/data/qp ${holdfast_vectors_dir}/holdfast_target_vectors.hpp
+  COMMAND ${CMAKE_COMMAND} -E touch ${holdfast_vectors_dir}/stamp
+  BYPRODUCTS ${holdfast_vectors_dir}/holdfast_target_vectors.hpp
+  DEPENDS holdfast-target-vectors ${holdfast_stress_files} ${PROJECT_SOURCE_DIR}/tests/data/qp/index.csv
+  COMMENT "Writing the target test vectors")
+add_custom_target(holdfast_target_vectors ALL DEPENDS ${holdfast_vectors_dir}/stamp)
+
+add_library(holdfast_icount MODULE icount_plugin.cpp)  # QEMU TCG plugin, loaded by qemu-*
+target_compile_features(holdfast_icount PRIVATE cxx_std_17)
+target_link_libraries(holdfast_icount PRIVATE holdfast::warnings)
+
+if(NOT Python3_Interpreter_FOUND)
+  add_test(NAME targets_skipped COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: no python3 (scripts/setup installs it)")
+  set_tests_properties(targets_skipped PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  return()
+endif()
+
+set(holdfast_py ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/targets.py)
+set(holdfast_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(holdfast_results ${CMAKE_CURRENT_BINARY_DIR}/results)
+
+# Per target: controllers with a test image, and the tools it needs (scripts/setup --cross).
+set(holdfast_controllers_host koch2017 koch2017_float)
+set(holdfast_controllers_m7 koch2017 koch2017_float)   # the M7's FPU does double and float
+set(holdfast_controllers_m4 koch2017_float)            # single-precision FPU: float only
+set(holdfast_controllers_armhf koch2017 koch2017_float)
+set(holdfast_controllers_aarch64 koch2017 koch2017_float)
+set(holdfast_tools_host "")
+set(holdfast_tools_m7 arm-none-eabi-gcc arm-none-eabi-g++ arm-none-eabi-nm arm-none-eabi-size qemu-system-arm)
+set(holdfast_tools_m4 ${holdfast_tools_m7})
+set(holdfast_tools_armhf arm-linux-gnueabihf-gcc arm-linux-gnueabihf-g++ arm-linux-gnueabihf-nm qemu-arm)
+set(holdfast_tools_aarch64 aarch64-linux-gnu-gcc aarch64-linux-gnu-g++ aarch64-linux-gnu-nm qemu-aarch64)
+
+set(holdfast_environment HOLDFAST_CMAKE=${CMAKE_COMMAND})
+set(holdfast_result_tests "")  # the report runs after them (DEPENDS: it reports failed runs too)
+foreach(t host m7 m4 armhf aarch64)
+  set(missing "")
+  foreach(tool ${holdfast_tools_${t}})
+    find_program(HOLDFAST_TOOL_${tool} ${tool})
+    if(NOT HOLDFAST_TOOL_${tool})
+      list(APPEND missing ${tool})
+    endif()
+  endforeach()
+  if(missing)
+    list(JOIN missing " " missing_text)
+    add_test(NAME targets_${t}_skipped
+             COMMAND ${holdfast_py} skip --tools ${holdfast_tools_${t}}
+                     --reason "target ${t}: ${missing_text} not found (scripts/setup --cross installs them)")
+    set_tests_properties(targets_${t}_skipped PROPERTIES SKIP_RETURN_CODE 77)
+    continue()
+  endif()
+
+  set(controllers ${holdfast_controllers_${t}})
+  list(JOIN controllers "," controllers_arg)
+  set(work ${holdfast_work}/${t})
+  # Only the controllers the target runs are built and installed (install components), to keep
+  # the compile time down as controllers are added; `targets.py package --all` builds them all.
+  add_test(NAME targets_package_${t}
+           COMMAND ${holdfast_py} package --target ${t} --source ${PROJECT_SOURCE_DIR} --build ${work}/package
+                   --prefix ${work}/prefix --controllers ${controllers_arg})
+  set_tests_properties(targets_package_${t} PROPERTIES FIXTURES_SETUP targets_package_${t} PROCESSORS 2
+                       TIMEOUT 900 ENVIRONMENT "${holdfast_environment}")
+  add_test(NAME targets_image_${t}
+           COMMAND ${holdfast_py} image --target ${t} --source ${CMAKE_CURRENT_SOURCE_DIR}/firmware
+                   --toolchains ${PROJECT_SOURCE_DIR}/cmake/toolchains --build ${work}/images --prefix ${work}/prefix
+                   --controllers ${controllers_arg} --vectors ${holdfast_vectors_dir})
+  set_tests_properties(targets_image_${t} PROPERTIES FIXTURES_REQUIRED targets_package_${t}
+                       FIXTURES_SETUP targets_image_${t} PROCESSORS 2 TIMEOUT 900 ENVIRONMENT "${holdfast_environment}")
+  add_test(NAME targets_symbols_${t}
+           COMMAND ${holdfast_py} symbols --target ${t} --prefix ${work}/prefix --images ${work}/images
+                   --package-build ${work}/package --results ${holdfast_results})
+  set_tests_properties(targets_symbols_${t} PROPERTIES FIXTURES_REQUIRED targets_image_${t})
+  list(APPEND holdfast_result_tests targets_symbols_${t})
+  foreach(c ${controllers})
+    set(reference "")
+    set(fixtures targets_image_${t})
+    if(NOT t STREQUAL "host")
+      set(reference --reference ${holdfast_results}/host_${c}.txt)
+      list(APPEND fixtures targets_reference_${c})
+    endif()
+    add_test(NAME targets_run_${t}_${c}
+             COMMAND ${holdfast_py} run --target ${t} --controller ${c} --images ${work}/images
+                     --plugin $<TARGET_FILE:holdfast_icount> --results ${holdfast_results}
+                     --package-build ${work}/package ${reference})
+    set_tests_properties(targets_run_${t}_${c} PROPERTIES FIXTURES_REQUIRED "${fixtures}" TIMEOUT 600)
+    if(t STREQUAL "host")
+      set_tests_properties(targets_run_${t}_${c} PROPERTIES FIXTURES_SETUP targets_reference_${c})
+    endif()
+    list(APPEND holdfast_result_tests targets_run_${t}_${c})
+  endforeach()
+endforeach()
+
+if(TEST targets_run_host_koch2017_float)
+  add_test(NAME targets_float_vs_double COMMAND ${holdfast_py} float --results ${holdfast_results})
+  set_tests_properties(targets_float_vs_double PROPERTIES
+                       FIXTURES_REQUIRED "targets_reference_koch2017;targets_reference_koch2017_float")
+  list(APPEND holdfast_result_tests targets_float_vs_double)
+  # A firmware project of its own, against the installed host package.
+  add_test(NAME targets_consumer
+           COMMAND ${holdfast_py} consumer --source ${PROJECT_SOURCE_DIR}/examples/firmware_consumer
+                   --build ${holdfast_work}/consumer --prefix ${holdfast_work}/host/prefix)
+  set_tests_properties(targets_consumer PROPERTIES FIXTURES_REQUIRED targets_package_host PROCESSORS 2
+                       ENVIRONMENT "${holdfast_environment}")
+  # The docs/targets.md table, in the build tree (scripts/targets copies it into docs/), and the
+  # acceptance targets: heap/exception symbols, stack, time at the caps, float vs double.
+  add_test(NAME targets_report
+           COMMAND ${holdfast_py} report --results ${holdfast_results} --out ${CMAKE_CURRENT_BINARY_DIR}/targets.md --check)
+  set_tests_properties(targets_report PROPERTIES DEPENDS "${holdfast_result_tests}")
+endif()

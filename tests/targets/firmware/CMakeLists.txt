@@ -1,0 +1,63 @@
+# The target test images, a firmware project of their own: it finds the installed holdfast
+# package (find_package(holdfast), CMAKE_PREFIX_PATH=<prefix>) built with the same toolchain.
+# Configured and built by targets.py (ctest targets_image_<target>), never by the main build.
+#
+#   -DHOLDFAST_TARGET=host|m7|m4|armhf|aarch64   -DHOLDFAST_TARGET_CONTROLLERS=koch2017;…
+#   -DHOLDFAST_TARGET_VECTORS_DIR=<folder of holdfast_target_vectors.hpp>
+cmake_minimum_required(VERSION 3.25)
+project(holdfast_target_images LANGUAGES C CXX)
+
+set(HOLDFAST_TARGET "host" CACHE STRING "Target name (targets.py)")
+set(HOLDFAST_TARGET_CONTROLLERS "koch2017" CACHE STRING "Controllers to build images for")
+set(HOLDFAST_TARGET_VECTORS_DIR "" CACHE PATH "Folder of holdfast_target_vectors.hpp")
+if(NOT EXISTS ${HOLDFAST_TARGET_VECTORS_DIR}/holdfast_target_vectors.hpp)
+  message(FATAL_ERROR "HOLDFAST_TARGET_VECTORS_DIR: no holdfast_target_vectors.hpp in '${HOLDFAST_TARGET_VECTORS_DIR}'")
+endif()
+
+find_package(holdfast 0.1 REQUIRED COMPONENTS ${HOLDFAST_TARGET_CONTROLLERS})
+
+set(src ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(bare_metal OFF)
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(bare_metal ON)
+endif()
+
+# Start-up / platform layer, C.
+if(bare_metal)
+  add_library(holdfast_target_platform OBJECT ${src}/startup_cortex_m.c)
+else()
+  add_library(holdfast_target_platform OBJECT ${src}/platform_hosted.c)
+endif()
+target_include_directories(holdfast_target_platform PUBLIC ${src})
+target_compile_options(holdfast_target_platform PRIVATE -Wall -Wextra)
+
+# Images are linked by the C driver on every target: no C++ runtime library (libstdc++,
+# libsupc++) is needed, so any use of it fails to link. Bare metal: own start-up and linker
+# script, newlib-nano for memcpy/memset only. Linux and host: static, non-PIE, so that the
+# marker addresses from nm are the ones that run.
+function(holdfast_target_image name source controller)
+  add_executable(${name} ${source} $<TARGET_OBJECTS:holdfast_target_platform>)
+  target_link_libraries(${name} PRIVATE holdfast::${controller})
+  target_include_directories(${name} PRIVATE ${src} ${HOLDFAST_TARGET_VECTORS_DIR})
+  target_compile_definitions(${name} PRIVATE HOLDFAST_CONTROLLER=${controller})
+  target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Wshadow)
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE C)
+  if(bare_metal)
+    target_link_options(${name} PRIVATE -nostartfiles -T ${src}/mps2.ld -Wl,-Map=$<TARGET_FILE:${name}>.map)
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${src}/mps2.ld)
+  else()
+    target_link_options(${name} PRIVATE -static -no-pie -Wl,--gc-sections)
+    target_link_libraries(${name} PRIVATE m)
+  endif()
+endfunction()
+
+# The footprint image only where its size means something (bare metal; Linux links static glibc).
+foreach(controller ${HOLDFAST_TARGET_CONTROLLERS})
+  holdfast_target_image(target_test_${controller} ${src}/target_test.cpp ${controller})
+  if(bare_metal)
+    holdfast_target_image(footprint_${controller} ${src}/footprint.cpp ${controller})
+  endif()
+endforeach()
+
+# The symbol check's negative test: compiled with the same flags, never linked.
+add_library(holdfast_heap_probe OBJECT ${src}/heap_probe.cpp)

@@ -1,0 +1,286 @@
+// The target test image: steps a generated controller on the test vectors (vectors.cpp) and
+// prints every result bit-exactly, for the host, Cortex-M under qemu-system-arm and ARM Linux
+// under qemu-user (docs/targets.md). The same source runs everywhere; targets.py compares each
+// target's output with the host's and turns the marker regions into instruction counts.
+//
+// Built with -DHOLDFAST_CONTROLLER=<name> (e.g. koch2017_float) against the installed package.
+// No heap, no exceptions, no stdio: output goes through platform.h.
+//
+// Output, one line per measured controller step (region k+1 of the icount plugin; region 0 is
+// the empty calibration region):
+//   step <label> <set> <status> <newton iterations> <gradient iterations> <bound> <thrust 1…6>
+// with the bound (SolveInfo::optimality, double) and the thrusts (the controller's Scalar) as
+// the hexadecimal bits of their IEEE value. Lines starting with '#' are informational (decimal
+// thrusts, stack, sizes) and not compared. Exit status: the number of failed self-checks.
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#define HOLDFAST_STRINGIFY2(x) #x
+#define HOLDFAST_STRINGIFY(x) HOLDFAST_STRINGIFY2(x)
+#include HOLDFAST_STRINGIFY(HOLDFAST_CONTROLLER/HOLDFAST_CONTROLLER.hpp)
+
+#include "holdfast_target_vectors.hpp"
+#include "platform.h"
+
+namespace {
+
+namespace ctl = holdfast::generated::HOLDFAST_CONTROLLER;
+namespace tv = holdfast::target_vectors;
+using holdfast::runtime::SolveStatus;
+using Scalar = ctl::Scalar;
+
+static_assert(ctl::kNumStates == tv::kNumStates && ctl::kNumInputs == tv::kNumInputs &&
+                  ctl::kNumPreviewed * ctl::kHorizon == tv::kPreviewSize,
+              "the test vectors are for a controller of the koch2017 dimensions");
+
+/// Self-check of a step against the expected thrust (the double controller on the host, or the
+/// exact U* of a stress instance): ‖thrust − expected‖∞ ≤ this step's certified bound + the
+/// expected thrust's bound + this allowance [N]. Double: rounding. Float: the float controller
+/// solves the QP with float-rounded data, whose solution differs from the double one
+/// (docs/targets.md, "Float controller").
+constexpr double kDataAllowance = sizeof(Scalar) >= sizeof(double) ? 1e-6 : 0.05;
+
+/// A line of output built in a fixed buffer (no stdio, no heap).
+class Line {
+ public:
+  Line& Text(const char* s) {
+    while (*s && used_ + 2 < kSize) buffer_[used_++] = *s++;
+    return *this;
+  }
+  Line& Space() { return Text(" "); }
+  Line& Int(long value) {
+    char digits[24];
+    int n = 0;
+    unsigned long magnitude = value < 0 ? 0ul - static_cast<unsigned long>(value) : static_cast<unsigned long>(value);
+    do {
+      digits[n++] = static_cast<char>('0' + magnitude % 10);
+      magnitude /= 10;
+    } while (magnitude != 0);
+    if (value < 0) Text("-");
+    char out[2] = {0, 0};
+    while (n > 0) {
+      out[0] = digits[--n];
+      Text(out);
+    }
+    return *this;
+  }
+  /// The IEEE bits of a float (8 hex digits) or double (16), "0x…".
+  Line& Bits(float value) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    return Hex(bits, 8);
+  }
+  Line& Bits(double value) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    return Hex(bits, 16);
+  }
+  /// Fixed-point decimal with 6 decimals, for people (|value| < 9e12).
+  Line& Fixed(double value) {
+    if (!(value == value)) return Text("nan");
+    if (value < 0) {
+      Text("-");
+      value = -value;
+    }
+    if (value > 9e12) return Text("inf");
+    const auto micro = static_cast<std::uint64_t>(value * 1e6 + 0.5);
+    Int(static_cast<long>(micro / 1000000u)).Text(".");
+    char frac[7] = {0};
+    std::uint64_t rest = micro % 1000000u;
+    for (int i = 5; i >= 0; --i) {
+      frac[i] = static_cast<char>('0' + rest % 10);
+      rest /= 10;
+    }
+    return Text(frac);
+  }
+  void Emit() {
+    buffer_[used_++] = '\n';
+    buffer_[used_] = '\0';
+    hf_write(buffer_);
+    used_ = 0;
+  }
+
+ private:
+  Line& Hex(std::uint64_t bits, int digits) {
+    char out[19] = {'0', 'x'};
+    for (int i = 0; i < digits; ++i) out[2 + i] = "0123456789abcdef"[(bits >> (4 * (digits - 1 - i))) & 0xf];
+    out[2 + digits] = '\0';
+    return Text(out);
+  }
+  static constexpr int kSize = 640;
+  char buffer_[kSize];
+  int used_ = 0;
+};
+
+ctl::Workspace workspace;  // one controller instance, static memory
+int failures = 0;
+long step_stack = -1;      // the most stack one step used (bare metal)
+
+void Fail(const char* label, const char* what) {
+  Line().Text("FAIL ").Text(label).Text(": ").Text(what).Emit();
+  ++failures;
+}
+
+struct Inputs {
+  ctl::StateVector state;
+  ctl::StateVector reference;
+  ctl::PreviewMatrix preview;
+};
+
+Inputs Load(const tv::Vector& v) {
+  Inputs in;
+  for (int i = 0; i < tv::kNumStates; ++i) {
+    in.state(i) = static_cast<Scalar>(v.state[i]);
+    in.reference(i) = static_cast<Scalar>(v.reference[i]);
+  }
+  for (int i = 0; i < tv::kPreviewSize; ++i) in.preview.data()[i] = static_cast<Scalar>(v.preview[i]);
+  return in;
+}
+
+/// Prints the step line and the decimal line of one measured step.
+void Report(const char* label, const char* set, const holdfast::runtime::StepInfo& info,
+            const ctl::InputVector& thrust) {
+  Line line;
+  line.Text("step ").Text(label).Space().Text(set).Space().Text(holdfast::runtime::ToString(info.status));
+  line.Space().Int(info.newton_iterations).Space().Int(info.gradient_iterations).Space().Bits(info.optimality);
+  for (int i = 0; i < ctl::kNumInputs; ++i) line.Space().Bits(thrust(i));
+  line.Emit();
+  Line decimal;
+  decimal.Text("# thrust ").Text(label);
+  for (int i = 0; i < ctl::kNumInputs; ++i) decimal.Space().Fixed(static_cast<double>(thrust(i)));
+  decimal.Text(" bound ").Fixed(info.optimality);
+  decimal.Emit();
+}
+
+/// Feasibility: finite and within the absolute input bounds (the onboard contract).
+void CheckFeasible(const char* label, const ctl::InputVector& thrust) {
+  const ctl::Problem& p = ctl::problem();
+  for (int i = 0; i < ctl::kNumInputs; ++i) {
+    if (!(thrust(i) >= p.input_lower[i] && thrust(i) <= p.input_upper[i])) Fail(label, "thrust outside the bounds or NaN");
+  }
+}
+
+void CheckExpected(const char* label, const tv::Vector& v, const holdfast::runtime::StepInfo& info,
+                   const ctl::InputVector& thrust) {
+  double worst = 0.0;
+  for (int i = 0; i < ctl::kNumInputs; ++i) {
+    const double d = static_cast<double>(thrust(i)) - v.thrust[i];
+    worst = d > worst ? d : (-d > worst ? -d : worst);
+  }
+  if (!(worst <= info.optimality + v.bound + kDataAllowance)) {
+    Fail(label, "thrust differs from the expected thrust by more than the certified bounds allow");
+  }
+}
+
+/// One step of the generated controller, measured.
+void NoteStack() {
+  const long used = hf_stack_since_mark();
+  step_stack = used > step_stack ? used : step_stack;
+}
+
+holdfast::runtime::StepInfo MeasuredStep(const Inputs& in, ctl::InputVector& thrust) {
+  hf_stack_mark();
+  hf_marker_begin();
+  const auto info = ctl::Step(in.state, in.reference, in.preview, workspace, thrust);
+  hf_marker_end();
+  NoteStack();
+  return info;
+}
+
+/// One step of runtime::MpcStep on a copy of the problem data (the same code as Step, which
+/// is a one-line forward to it), measured.
+holdfast::runtime::StepInfo MeasuredStep(const ctl::Problem& problem, const Inputs& in, ctl::InputVector& thrust) {
+  hf_stack_mark();
+  hf_marker_begin();
+  const auto info = holdfast::runtime::MpcStep(problem, in.state, in.reference, in.preview, workspace, thrust);
+  hf_marker_end();
+  NoteStack();
+  return info;
+}
+
+const char* SetName(tv::Set set) {
+  switch (set) {
+    case tv::Set::kStress: return "stress";
+    case tv::Set::kRecovery: return "recovery";
+    case tv::Set::kPitch: return "pitch";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int main() {
+  Line().Text("# controller ").Text(HOLDFAST_STRINGIFY(HOLDFAST_CONTROLLER)).Text(" scalar ")
+      .Text(sizeof(Scalar) == 4 ? "float" : "double").Text(" vectors ").Int(tv::kNumVectors).Emit();
+  Line().Text("# workspace_bytes ").Int(static_cast<long>(sizeof(ctl::Workspace))).Emit();
+
+  hf_marker_begin();  // region 0: the empty region (marker overhead, subtracted by targets.py)
+  hf_marker_end();
+
+  // 1. Every vector with the generated Step: stress cold, the two recordings warm-started.
+  ctl::InputVector thrust;
+  for (const tv::Vector& v : tv::kVectors) {
+    if (!v.continues) ctl::Reset(workspace);
+    const auto info = MeasuredStep(Load(v), thrust);
+    Report(v.label, SetName(v.set), info, thrust);
+    if (info.status == SolveStatus::kInvalidInput) Fail(v.label, "invalid input");
+    CheckFeasible(v.label, thrust);
+    CheckExpected(v.label, v, info, thrust);
+  }
+
+  // 2. runtime::MpcStep on an unmodified copy of the problem gives the same bits as Step.
+  {
+    const tv::Vector& v = tv::kVectors[0];
+    ctl::Reset(workspace);
+    ctl::InputVector step_thrust, copy_thrust;
+    const auto step_info = ctl::Step(Load(v).state, Load(v).reference, Load(v).preview, workspace, step_thrust);
+    ctl::Reset(workspace);
+    const ctl::Problem copy = ctl::problem();
+    const auto copy_info = MeasuredStep(copy, Load(v), copy_thrust);
+    Report("same_code", "check", copy_info, copy_thrust);
+    if (std::memcmp(step_thrust.data(), copy_thrust.data(), sizeof(Scalar) * ctl::kNumInputs) != 0 ||
+        step_info.newton_iterations != copy_info.newton_iterations ||
+        step_info.gradient_iterations != copy_info.gradient_iterations) {
+      Fail("same_code", "MpcStep on a copy of problem() differs from Step");
+    }
+  }
+
+  // 3. The worst case: a tolerance no certificate reaches makes every solve run to both iteration
+  //    caps (max_newton_iterations, max_gradient_iterations of the generated problem). Stress
+  //    instances cold and the recovery recording warm-started.
+  {
+    ctl::Problem capped = ctl::problem();
+    capped.tolerance = std::numeric_limits<Scalar>::min();
+    char label[48];
+    for (const tv::Vector& v : tv::kVectors) {
+      if (v.set == tv::Set::kPitch) continue;
+      if (!v.continues) ctl::Reset(workspace);
+      const auto info = MeasuredStep(capped, Load(v), thrust);
+      std::strcpy(label, "cap_");
+      std::strncat(label, v.label, sizeof label - 5);
+      Report(label, v.set == tv::Set::kStress ? "cap_stress" : "cap_recovery", info, thrust);
+      if (info.status != SolveStatus::kMaxIterations || info.gradient_iterations != capped.max_gradient_iterations) {
+        Fail(label, "the forced solve did not run to the gradient cap");
+      }
+      CheckFeasible(label, thrust);
+    }
+  }
+
+  // 4. A NaN in the state: invalid input, trim thrust (the onboard contract).
+  {
+    Inputs in = Load(tv::kVectors[0]);
+    in.state(0) = std::numeric_limits<Scalar>::quiet_NaN();
+    ctl::Reset(workspace);
+    const auto info = MeasuredStep(in, thrust);
+    Report("invalid_nan", "check", info, thrust);
+    if (info.status != SolveStatus::kInvalidInput) Fail("invalid_nan", "a NaN state was not rejected");
+    CheckFeasible("invalid_nan", thrust);
+  }
+
+  const long stack = hf_stack_high_water();
+  if (stack >= 0) Line().Text("# stack_used_bytes ").Int(stack).Emit();  // whole program
+  if (step_stack >= 0) Line().Text("# step_stack_bytes ").Int(step_stack).Emit();  // one step, at most
+  Line().Text("# failures ").Int(failures).Emit();
+  return failures;
+}

@@ -1,0 +1,651 @@
+#!/usr/bin/env python3
+"""Onboard-target checks of holdfast (docs/targets.md).
+
+For each target (host, Cortex-M7, Cortex-M4, armhf and aarch64 Linux): build and install the
+package with the target's toolchain (cmake/toolchains/), build the test images against it as a
+firmware project would (find_package(holdfast)), run them (QEMU for the ARM targets, with the
+instruction-count plugin), compare their output with the host's, check the symbols, and report.
+
+Subcommands (the ctest tests of tests/targets/CMakeLists.txt call them; scripts/targets runs
+those tests and `report`):
+  package   configure, build and install holdfast for a target
+  image     configure and build tests/targets/firmware against an installed package
+  run       run one image, compare with the host output, write <results>/<target>_<controller>.json
+  symbols   no heap, exception or C++-runtime symbol in the controllers and images of a target
+  float     float controller against double on the host, within the documented tolerance
+  consumer  build and run examples/firmware_consumer against the installed host package
+  report    the docs/targets.md tables from the results; --check fails on a missed target
+  skip      print why a target is skipped and exit with 77 (ctest SKIP_RETURN_CODE)
+"""
+import argparse
+import glob
+import json
+import os
+import re
+import shutil
+import statistics
+import struct
+import subprocess
+import sys
+
+# Compile flags of every build, host included. -ffp-contract=off: Cortex-M4/M7 and AArch64 have
+# fused multiply-add and GCC contracts a*b + c by default, x86-64 (baseline) and armhf (VFPv3-D16)
+# do not; without contraction the results are bit-identical (docs/targets.md).
+FLAGS = "-O2 -DNDEBUG -ffp-contract=off"
+# Analysis only (no effect on the code): per-function stack frames and the call graph.
+ANALYSIS_FLAGS = "-fstack-usage -fcallgraph-info=su"
+CMAKE = os.environ.get("HOLDFAST_CMAKE", "cmake")
+JOBS = "2"  # never more than two compile jobs (shared machine)
+SAMPLE_TIME = 0.2  # [s], the controllers' Ts: the time budget of one step
+STACK_BUDGET = 8192  # [bytes]
+FLOAT_TOLERANCE = 0.1  # [N], documented float-vs-double tolerance (max-norm of the thrust)
+SKIP = 77
+
+
+class Target:
+    def __init__(self, name, title, toolchain, kind, prefix, qemu=None, board=None, clock_mhz=None,
+                 cpi=None, budget_cpi=None, budget_fraction=None, budget_controllers=(), extra_flags="",
+                 exact=True):
+        self.name, self.title, self.toolchain, self.kind, self.prefix = name, title, toolchain, kind, prefix
+        # exact: compared with the host bit for bit; else within the two certified bounds (SIMD builds)
+        self.extra_flags, self.exact = extra_flags, exact
+        self.qemu, self.board = qemu, board
+        self.clock_mhz, self.cpi = clock_mhz, cpi  # cpi: (low, high) cycles per instruction
+        self.budget_cpi, self.budget_fraction, self.budget_controllers = budget_cpi, budget_fraction, budget_controllers
+
+    @property
+    def bare_metal(self):
+        return self.kind == "qemu-system"
+
+    def tool(self, name):
+        return self.prefix + name
+
+
+TARGETS = {t.name: t for t in [
+    # The reference: x86-64 with Eigen's SIMD kernels off, so that its arithmetic is that of the
+    # Cortex-M and armhf builds (no SIMD unit Eigen uses there) operation for operation.
+    Target("host", "host x86-64, scalar Eigen (reference)", None, "host", "", extra_flags="-DEIGEN_DONT_VECTORIZE"),
+    Target("m7", "Cortex-M7, FPv5-D16 (mps2-an500)", "arm-none-eabi-cortex-m7.cmake", "qemu-system",
+           "arm-none-eabi-", qemu="qemu-system-arm", board="mps2-an500", clock_mhz=480, cpi=(0.6, 1.0),
+           budget_cpi=1.0, budget_fraction=0.1, budget_controllers=("koch2017", "koch2017_float")),
+    Target("m4", "Cortex-M4F, FPv4-SP-D16 (mps2-an386)", "arm-none-eabi-cortex-m4.cmake", "qemu-system",
+           "arm-none-eabi-", qemu="qemu-system-arm", board="mps2-an386", clock_mhz=168, cpi=(1.2, 1.8),
+           budget_cpi=1.5, budget_fraction=1.0, budget_controllers=("koch2017_float",)),
+    Target("armhf", "armhf Linux, ARMv7-A VFPv3-D16 (qemu-arm)", "arm-linux-gnueabihf.cmake", "qemu-user",
+           "arm-linux-gnueabihf-", qemu="qemu-arm"),
+    # NEON on, as a real aarch64 build: Eigen's NEON kernels sum in another order and use fused
+    # multiply-add intrinsics, so the results differ in the last bits.
+    Target("aarch64", "aarch64 Linux, ARMv8-A + NEON (qemu-aarch64)", "aarch64-linux-gnu.cmake", "qemu-user",
+           "aarch64-linux-gnu-", qemu="qemu-aarch64", exact=False),
+]}
+
+HEAP = re.compile(r"^(malloc|calloc|realloc|free|_malloc_r|_calloc_r|_realloc_r|_free_r|_sbrk|_sbrk_r|sbrk|"
+                  r"aligned_alloc|posix_memalign|memalign|_Zn[wa]\w*|_Zd[la]\w*)$")
+CXX_RUNTIME = re.compile(r"^(__cxa_\w+|_Unwind_\w+|__gxx_personality\w*|__aeabi_unwind_cpp_pr\d|"
+                         r"_ZSt\d*__throw\w*|_ZTI\w+|_ZTS\w+|_ZTV\w+)$")
+SOFT_DOUBLE = re.compile(r"^__aeabi_(d\w+|f2d|i2d|ui2d|l2d|ul2d)$")
+
+
+def log(*args):
+    print(*args, flush=True)
+
+
+def run(cmd, **kw):
+    log("+ " + " ".join(cmd))
+    return subprocess.run(cmd, check=True, **kw)
+
+
+def cmake_common(target, toolchain_dir):
+    # Ninja builds several named targets in parallel (make's top level is .NOTPARALLEL).
+    args = ["-G", "Ninja"] if shutil.which("ninja") else []
+    flags = f"{FLAGS} {target.extra_flags} {ANALYSIS_FLAGS}".replace("  ", " ")
+    args += ["-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_CXX_FLAGS_RELEASE={flags}", f"-DCMAKE_C_FLAGS_RELEASE={flags}"]
+    if target.toolchain:
+        args.append(f"--toolchain={os.path.join(toolchain_dir, target.toolchain)}")
+    return args
+
+
+# ---------------------------------------------------------------------------------------------
+def cmd_package(a):
+    t = TARGETS[a.target]
+    run([CMAKE, "-S", a.source, "-B", a.build, *cmake_common(t, os.path.join(a.source, "cmake", "toolchains")),
+         "-DHOLDFAST_BUILD_GENERATOR=OFF", "-DHOLDFAST_BUILD_TESTS=OFF", "-DHOLDFAST_BUILD_EXAMPLES=OFF",
+         "-DHOLDFAST_BUILD_BENCHMARKS=OFF", f"-DCMAKE_INSTALL_PREFIX={a.prefix}"], stdout=subprocess.DEVNULL)
+    build = [CMAKE, "--build", a.build, "-j", JOBS]
+    if not a.all:
+        build += ["--target"] + [f"holdfast_generated_{c}" for c in a.controllers.split(",")]
+    run(build)
+    shutil.rmtree(a.prefix, ignore_errors=True)
+    if a.all:
+        run([CMAKE, "--install", a.build], stdout=subprocess.DEVNULL)
+    else:
+        for component in ["holdfast_runtime"] + a.controllers.split(","):
+            run([CMAKE, "--install", a.build, "--component", component], stdout=subprocess.DEVNULL)
+    log(f"package {a.target}: installed in {a.prefix}")
+
+
+def cmd_image(a):
+    t = TARGETS[a.target]
+    run([CMAKE, "-S", a.source, "-B", a.build, *cmake_common(t, a.toolchains), f"-DCMAKE_PREFIX_PATH={a.prefix}",
+         f"-DHOLDFAST_TARGET={a.target}", f"-DHOLDFAST_TARGET_CONTROLLERS={a.controllers.replace(',', ';')}",
+         f"-DHOLDFAST_TARGET_VECTORS_DIR={a.vectors}"], stdout=subprocess.DEVNULL)
+    run([CMAKE, "--build", a.build, "-j", JOBS])
+
+
+# ---------------------------------------------------------------------------------------------
+def symbol_address(nm, image, name):
+    out = subprocess.run([nm, image], check=True, capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[2] == name:
+            return "0x" + parts[0]
+    raise SystemExit(f"{image}: no symbol {name}")
+
+
+def decode(token):
+    bits = int(token, 16)
+    if len(token) == 10:
+        return struct.unpack("<f", struct.pack("<I", bits))[0]
+    return struct.unpack("<d", struct.pack("<Q", bits))[0]
+
+
+def parse_output(text):
+    steps, info = [], {}
+    for line in text.splitlines():
+        p = line.split()
+        if not p:
+            continue
+        if p[0] == "step":
+            steps.append({"label": p[1], "set": p[2], "status": p[3], "newton": int(p[4]), "gradient": int(p[5]),
+                          "bound": decode(p[6]), "thrust": [decode(x) for x in p[7:]], "line": line})
+        elif p[0] == "#" and len(p) == 3 and p[1] in ("stack_used_bytes", "step_stack_bytes", "workspace_bytes",
+                                                       "failures"):
+            info[p[1]] = int(p[2])
+        elif p[0] == "#" and p[1] == "controller":
+            info["scalar"] = p[4]
+    return steps, info
+
+
+def static_stack(ci_files, entry_regex):
+    """Worst static stack depth from the entry through the GCC call graphs (-fcallgraph-info=su)."""
+    frames, edges, names, dynamic = {}, {}, {}, set()
+    node = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
+    edge = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
+    for path in ci_files:
+        with open(path) as f:
+            for line in f:
+                m = node.search(line)
+                if m:
+                    label = m.group(2).split("\\n")
+                    names[m.group(1)] = label[0]
+                    for part in label:
+                        s = re.match(r"(\d+) bytes \((\w+)", part)
+                        if s:
+                            frames[m.group(1)] = int(s.group(1))
+                            if s.group(2) != "static":
+                                dynamic.add(m.group(1))
+                m = edge.search(line)
+                if m:
+                    edges.setdefault(m.group(1), set()).add(m.group(2))
+    memo, external = {}, set()
+
+    def depth(n, seen):
+        if n in memo:
+            return memo[n]
+        if n in seen:
+            return 0  # recursion (none expected)
+        if n not in frames:
+            external.add(n)
+        best = max((depth(c, seen | {n}) for c in edges.get(n, ())), default=0)
+        memo[n] = frames.get(n, 0) + best
+        return memo[n]
+
+    entries = [n for n, label in names.items() if re.search(entry_regex, label)]
+    if not entries:
+        return None
+    worst = max(entries, key=lambda n: depth(n, frozenset()))
+    reach, stack = set(), [worst]
+    while stack:
+        n = stack.pop()
+        if n not in reach:
+            reach.add(n)
+            stack.extend(edges.get(n, ()))
+    return {"bytes": depth(worst, frozenset()), "dynamic": sorted(names.get(n, n) for n in reach & dynamic),
+            "external": sorted(n for n in reach if n not in frames)}
+
+
+def footprint(t, image):
+    out = subprocess.run([t.tool("size"), "-B", image], check=True, capture_output=True, text=True).stdout
+    text, data, bss = (int(x) for x in out.splitlines()[1].split()[:3])
+    nm = subprocess.run([t.tool("nm"), "-S", "-C", image], check=True, capture_output=True, text=True).stdout
+    problem_data = 0
+    for line in nm.splitlines():
+        p = line.split(None, 3)
+        if len(p) == 4 and p[2] in "rR" and "holdfast::generated::" in p[3]:
+            problem_data += int(p[1], 16)
+    return {"text": text, "data": data, "bss": bss, "flash": text + data, "ram": data + bss,
+            "problem_data": problem_data}
+
+
+def first_line(cmd):
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True).stdout.splitlines()[0].strip()
+    except (OSError, IndexError):
+        return None
+
+
+def cmd_run(a):
+    t = TARGETS[a.target]
+    image = os.path.join(a.images, f"target_test_{a.controller}")
+    os.makedirs(a.results, exist_ok=True)
+    stem = os.path.join(a.results, f"{a.target}_{a.controller}")
+    counts_file = stem + ".icount"
+    if os.path.exists(counts_file):
+        os.remove(counts_file)
+    plugin = None
+    if t.qemu:
+        begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
+        end = symbol_address(t.tool("nm"), image, "hf_marker_end")
+        plugin = f"{a.plugin},begin={begin},end={end},out={counts_file}"
+    if t.kind == "qemu-system":
+        cmd = [t.qemu, "-M", t.board, "-display", "none", "-monitor", "none", "-serial", "none",
+               "-chardev", "stdio,id=semihosting", "-semihosting-config", "enable=on,target=native,chardev=semihosting",
+               "-plugin", plugin, "-kernel", image]
+    elif t.kind == "qemu-user":
+        cmd = [t.qemu, "-plugin", plugin, image]
+    else:
+        cmd = [image]
+    log("+ " + " ".join(cmd))
+    try:
+        p = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=a.timeout)
+    except subprocess.TimeoutExpired:
+        raise SystemExit(f"FAIL {a.target} {a.controller}: no exit within {a.timeout} s")
+    with open(stem + ".txt", "w") as f:
+        f.write(p.stdout)
+    if p.stderr.strip():
+        log(p.stderr.strip())
+    steps, info = parse_output(p.stdout)
+    problems = [line for line in p.stdout.splitlines() if line.startswith("FAIL") or "FAULT" in line]
+    ok = True
+    if p.returncode != 0:
+        log(f"FAIL {a.target} {a.controller}: exit status {p.returncode}")
+        ok = False
+    for line in sorted(set(problems)):
+        log(line)
+    # Instruction counts: region 0 is the empty calibration region, then one per step line.
+    if plugin:
+        with open(counts_file) as f:
+            regions = [int(l.split()[1]) for l in f if l.startswith("region")]
+        if len(regions) != len(steps) + 1:
+            log(f"FAIL {a.target} {a.controller}: {len(regions)} counted regions for {len(steps)} steps")
+            ok = False
+        else:
+            for s, r in zip(steps, regions[1:]):
+                s["instructions"] = r - regions[0]
+    # Comparison with the host: bit for bit (tolerance zero), or for SIMD builds within the sum of
+    # the two certified bounds (both are within their bound of the same U*, so their first stages
+    # differ by at most that).
+    compare = None
+    if a.reference:
+        ref_steps, _ = parse_output(open(a.reference).read())
+        mismatch = [(s, r) for s, r in zip(steps, ref_steps) if s["line"] != r["line"]]
+        diff = max((abs(x - y) for s, r in mismatch for x, y in zip(s["thrust"], r["thrust"])), default=0.0)
+        beyond = [s["label"] for s, r in zip(steps, ref_steps)
+                  if s["label"] != r["label"] or
+                  not max(abs(x - y) for x, y in zip(s["thrust"], r["thrust"])) <= s["bound"] + r["bound"]]
+        ratio = max((max(abs(x - y) for x, y in zip(s["thrust"], r["thrust"])) / (s["bound"] + r["bound"])
+                     for s, r in mismatch if s["bound"] + r["bound"] > 0), default=0.0)
+        compare = {"identical": not mismatch and len(steps) == len(ref_steps), "differing_steps": len(mismatch),
+                   "max_abs_thrust_diff": diff, "mode": "bit-exact" if t.exact else "certified",
+                   "beyond_certified": beyond, "max_diff_over_bounds": ratio,
+                   "iteration_differences": sum((s["newton"], s["gradient"]) != (r["newton"], r["gradient"])
+                                                for s, r in zip(steps, ref_steps))}
+        if len(steps) != len(ref_steps):
+            ok = False
+            log(f"FAIL {a.target} {a.controller}: {len(steps)} steps, the host has {len(ref_steps)}")
+        elif compare["identical"]:
+            log(f"PASS {a.target} {a.controller}: {len(steps)} steps bit-identical to the host")
+        elif t.exact:
+            ok = False
+            log(f"FAIL {a.target} {a.controller}: {len(mismatch)} of {len(steps)} steps differ from the host "
+                f"(max |thrust diff| {diff:.3g} N); first: {mismatch[0][0]['line']}")
+        elif beyond:
+            ok = False
+            log(f"FAIL {a.target} {a.controller}: {len(beyond)} steps differ from the host by more than the two "
+                f"certified bounds: {' '.join(beyond[:5])}")
+        else:
+            log(f"PASS {a.target} {a.controller}: {len(mismatch)} of {len(steps)} steps differ from the host in the "
+                f"last bits (SIMD), max |thrust diff| {diff:.3g} N, at most {ratio:.2f} of the two certified bounds")
+    result = {"target": a.target, "controller": a.controller, "steps": steps, "info": info, "compare": compare,
+              "exit": p.returncode, "ok": ok, "compiler": first_line([t.tool("gcc"), "--version"]),
+              "emulator": first_line([t.qemu, "--version"]) if t.qemu else None}
+    if t.bare_metal:
+        result["footprint"] = footprint(t, os.path.join(a.images, f"footprint_{a.controller}"))
+        stack = info.get("step_stack_bytes")
+        if stack is None or stack > STACK_BUDGET:
+            log(f"FAIL {a.target} {a.controller}: a step used {stack} bytes of stack (budget {STACK_BUDGET})")
+            ok = False
+        else:
+            log(f"PASS {a.target} {a.controller}: at most {stack} bytes of stack per step (budget {STACK_BUDGET}); "
+                f"whole test image {info.get('stack_used_bytes')}")
+    if a.package_build:
+        ci = glob.glob(os.path.join(a.package_build, "generated", a.controller, "**", "*.ci"), recursive=True)
+        result["static_stack"] = static_stack(ci, rf"holdfast::generated::{a.controller}::Step\(")
+    result["ok"] = ok
+    with open(stem + ".json", "w") as f:
+        json.dump(result, f, indent=1)
+    counted = [s["instructions"] for s in steps if "instructions" in s]
+    if counted:
+        log(f"{a.target} {a.controller}: instructions per step median {statistics.median(counted):.0f}, "
+            f"max {max(counted)}")
+    return 0 if ok else 1
+
+
+# ---------------------------------------------------------------------------------------------
+def symbols_of(nm, path, undefined_only=False):
+    cmd = [nm, "-u" if undefined_only else "-A", path]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    names = set()
+    for line in out.splitlines():
+        p = line.split()
+        if p and not line.endswith(":"):
+            names.add(p[-1])
+    return names
+
+
+def objects(build, target):
+    """Object files of a CMake target (.o, or .obj for the Generic platform)."""
+    pattern = os.path.join(build, "CMakeFiles", f"{target}.dir", "**", "*.o")
+    return sorted(glob.glob(pattern, recursive=True) + glob.glob(pattern + "bj", recursive=True))
+
+
+def forbidden(names):
+    return sorted(n for n in names if HEAP.match(n) or CXX_RUNTIME.match(n))
+
+
+def referencing_functions(objdump, path, names):
+    """{symbol: [demangled functions whose code has a relocation against it]} for `names` in `path`."""
+    out = subprocess.run([objdump, "-dr", path], capture_output=True, text=True).stdout
+    found, function = {}, None
+    header = re.compile(r"^[0-9a-f]+ <(.+)>:$")
+    for line in out.splitlines():
+        m = header.match(line)
+        if m:
+            function = m.group(1)
+            continue
+        if "R_" in line and function:
+            target = re.split(r"[\s+\-]", line.split("R_", 1)[1].split(None, 1)[-1].strip())[0]
+            if target in names:
+                found.setdefault(target, set()).add(function)
+    return {sym: sorted(funcs) for sym, funcs in found.items()}
+
+
+def demangle(names):
+    """Demangled function names without return type, arguments and nested template arguments."""
+    text = subprocess.run(["c++filt"], input="\n".join(names), capture_output=True, text=True).stdout
+    out = []
+    for name in text.split("\n")[: len(names)]:
+        name, depth, cut, space = shorten(name, width=10**6), 0, None, -1
+        for i, ch in enumerate(name):
+            depth += ch in "<(" and 1 or 0
+            depth -= ch in ">)" and 1 or 0
+            if depth == 0 and ch == " " and cut is None:
+                space = i
+            if ch == "(" and depth == 1 and cut is None:
+                cut = i
+        out.append(name[space + 1: cut] if cut is not None else name)
+    return out
+
+
+def call_sites(ci_files, functions):
+    """The functions that call the given mangled functions (where Eigen's code was inlined), from the
+    GCC call graphs of the package build (-fcallgraph-info)."""
+    edge = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)" label: "([^"]+)"')
+    callers = {}
+    for path in ci_files:
+        with open(path) as f:
+            for line in f:
+                m = edge.search(line)
+                if m and m.group(2).split(":")[-1] in functions:
+                    callers.setdefault(m.group(1).split(":")[-1], set()).add(re.sub(r"^.*/", "", m.group(3)))
+    names = sorted(callers)
+    return demangle(names)
+
+
+def shorten(name, width=160):
+    """A demangled name with template arguments below the first level elided, cut to `width`."""
+    out, depth = [], 0
+    for ch in name:
+        if ch == "<":
+            depth += 1
+            if depth == 2:
+                out.append("<…>")
+            if depth >= 2:
+                continue
+        elif ch == ">":
+            depth -= 1
+            if depth >= 1:
+                continue
+        elif depth >= 2:
+            continue
+        out.append(ch)
+    text = "".join(out)
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def cmd_symbols(a):
+    t = TARGETS[a.target]
+    nm = t.tool("nm")
+    ok = True
+    result = {"target": a.target, "checked": [], "violations": {}, "soft_double": {}}
+    checks = []  # (path, what)
+    for lib in sorted(glob.glob(os.path.join(a.prefix, "lib*", "**", "*.a"), recursive=True)):
+        checks.append((lib, "controller library (all symbols)"))
+    for image in sorted(glob.glob(os.path.join(a.images, "target_test_*")) + glob.glob(os.path.join(a.images, "footprint_*"))):
+        if os.path.splitext(image)[1]:
+            continue
+        if t.bare_metal:
+            checks.append((image, "linked image (all symbols, libc and libgcc included)"))
+        else:  # static glibc has its own malloc: check the image's own objects
+            name = os.path.basename(image)
+            for obj in objects(a.images, name):
+                checks.append((obj, f"object of {name}"))
+    if not t.bare_metal:
+        for obj in objects(a.images, "holdfast_target_platform"):
+            checks.append((obj, "platform object"))
+    if not any(p.endswith(".a") for p, _ in checks):
+        log(f"FAIL {a.target}: no installed controller library under {a.prefix}")
+        ok = False
+    for path, what in checks:
+        bad = forbidden(symbols_of(nm, path))
+        rel = os.path.relpath(path, a.images if path.startswith(a.images) else a.prefix)
+        result["checked"].append(rel)
+        if bad:
+            ok = False
+            result["violations"][rel] = bad
+            log(f"FAIL {a.target} {rel} ({what}): {' '.join(bad)}")
+            if path.endswith((".a", ".o", ".obj")):  # (linked images: their objects say where)
+                where = referencing_functions(t.tool("objdump"), path, set(bad))
+                ci = glob.glob(os.path.join(a.package_build, "**", "*.ci"), recursive=True) if a.package_build else []
+                detail = {}
+                for sym, funcs in where.items():
+                    sites = call_sites(ci, set(funcs))
+                    detail[sym] = [f"{fn}" + (f", called from {'; '.join(sites)}" if sites else "")
+                                   for fn in demangle(funcs)]
+                    for line in detail[sym]:
+                        log(f"     {sym} referenced from {line}")
+                result.setdefault("referenced_from", {})[rel] = detail
+        else:
+            log(f"PASS {a.target} {rel} ({what}): no heap, exception or C++-runtime symbol")
+        if path.endswith(".a"):
+            soft = sorted(n for n in symbols_of(nm, path, undefined_only=True) if SOFT_DOUBLE.match(n))
+            if soft and t.name == "m4":
+                result["soft_double"][rel] = soft
+                log(f"INFO {a.target} {rel}: double arithmetic in software: {' '.join(soft)}")
+    # The check must catch a real violation.
+    probe = objects(a.images, "holdfast_heap_probe")
+    caught = forbidden(symbols_of(nm, probe[0])) if probe else []
+    if not caught:
+        log(f"FAIL {a.target}: the negative probe heap_probe.cpp was not flagged")
+        ok = False
+    else:
+        log(f"PASS {a.target}: negative probe flagged ({' '.join(caught)})")
+    result["probe"] = caught
+    result["ok"] = ok
+    os.makedirs(a.results, exist_ok=True)
+    with open(os.path.join(a.results, f"symbols_{a.target}.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    return 0 if ok else 1
+
+
+# ---------------------------------------------------------------------------------------------
+def cmd_float(a):
+    d = json.load(open(os.path.join(a.results, "host_koch2017.json")))
+    f = json.load(open(os.path.join(a.results, "host_koch2017_float.json")))
+    rows, worst = [], 0.0
+    ds = {s["label"]: s for s in d["steps"]}
+    for s in f["steps"]:
+        r = ds.get(s["label"])
+        if r is None or s["set"] in ("check",):
+            continue
+        diff = max(abs(x - y) for x, y in zip(s["thrust"], r["thrust"]))
+        rows.append({"label": s["label"], "set": s["set"], "diff": diff, "float_status": s["status"],
+                     "double_status": r["status"], "float_bound": s["bound"], "double_bound": r["bound"]})
+        if not s["set"].startswith("cap_"):
+            worst = max(worst, diff)
+    normal = [r for r in rows if not r["set"].startswith("cap_")]
+    bad = [r for r in normal if not r["diff"] <= FLOAT_TOLERANCE]
+    summary = {"tolerance": FLOAT_TOLERANCE, "steps": len(normal), "max_abs_diff": worst,
+               "worst": max(normal, key=lambda r: r["diff"])["label"] if normal else None,
+               "max_abs_diff_cap": max((r["diff"] for r in rows if r["set"].startswith("cap_")), default=0.0),
+               "float_not_converged": sum(r["float_status"] != "converged" for r in normal),
+               "double_not_converged": sum(r["double_status"] != "converged" for r in normal),
+               "by_set": {}}
+    for name in sorted({r["set"] for r in rows}):
+        sel = [r["diff"] for r in rows if r["set"] == name]
+        summary["by_set"][name] = {"steps": len(sel), "max_abs_diff": max(sel), "median_abs_diff": statistics.median(sel)}
+    with open(os.path.join(a.results, "float_vs_double.json"), "w") as out:
+        json.dump({"summary": summary, "rows": rows}, out, indent=1)
+    for name, s in summary["by_set"].items():
+        log(f"{name}: {s['steps']} steps, max |thrust_float - thrust_double| {s['max_abs_diff']:.3g} N, "
+            f"median {s['median_abs_diff']:.3g} N")
+    if bad:
+        for r in bad:
+            log(f"FAIL {r['label']}: |thrust_float - thrust_double| = {r['diff']:.3g} N > {FLOAT_TOLERANCE} N")
+        return 1
+    log(f"PASS float vs double: {len(normal)} steps within {FLOAT_TOLERANCE} N (max {worst:.3g} N at {summary['worst']})")
+    return 0
+
+
+def cmd_consumer(a):
+    generator = ["-G", "Ninja"] if shutil.which("ninja") else []
+    run([CMAKE, "-S", a.source, "-B", a.build, *generator, "-DCMAKE_BUILD_TYPE=Release",
+         f"-DCMAKE_PREFIX_PATH={a.prefix}"], stdout=subprocess.DEVNULL)
+    run([CMAKE, "--build", a.build, "-j", JOBS])
+    exe = os.path.join(a.build, "firmware_consumer")
+    p = subprocess.run([exe], capture_output=True, text=True, timeout=60)
+    log(p.stdout.strip())
+    if p.returncode != 0:
+        log(f"FAIL firmware_consumer: exit status {p.returncode}\n{p.stderr}")
+        return 1
+    log("PASS firmware_consumer built against the installed package and ran")
+    return 0
+
+
+def cmd_skip(a):
+    present = [tool for tool in a.tools if shutil.which(tool)]
+    if a.tools and len(present) == len(a.tools):
+        log(f"FAIL: {' '.join(a.tools)} are installed now: re-run cmake to enable the checks")
+        return 1
+    log(f"SKIPPED: {a.reason}")
+    return SKIP
+
+
+# ---------------------------------------------------------------------------------------------
+def cmd_report(a):
+    import report  # tests/targets/report.py: the document text
+    results = {}
+    for path in glob.glob(os.path.join(a.results, "*_*.json")):
+        name = os.path.basename(path)[:-5]
+        if name.startswith(("symbols_", "float_vs")):
+            continue
+        r = json.load(open(path))
+        results[(r["target"], r["controller"])] = r
+    symbols = {}
+    for path in glob.glob(os.path.join(a.results, "symbols_*.json")):
+        s = json.load(open(path))
+        symbols[s["target"]] = s
+    fvd = None
+    if os.path.exists(os.path.join(a.results, "float_vs_double.json")):
+        fvd = json.load(open(os.path.join(a.results, "float_vs_double.json")))["summary"]
+    text, misses = report.render(TARGETS, results, symbols, fvd, budget=STACK_BUDGET, sample_time=SAMPLE_TIME,
+                                 float_tolerance=FLOAT_TOLERANCE, flags=FLAGS, skipped=a.skipped or [])
+    with open(a.out, "w") as f:
+        f.write(text)
+    log(f"wrote {a.out}")
+    for m in misses:
+        log(f"MISSED {m}")
+    if a.check and misses:
+        return 1
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("package")
+    p.add_argument("--target", required=True, choices=TARGETS)
+    p.add_argument("--source", required=True)
+    p.add_argument("--build", required=True)
+    p.add_argument("--prefix", required=True)
+    p.add_argument("--controllers", default="")
+    p.add_argument("--all", action="store_true", help="build and install every controller")
+    p = sub.add_parser("image")
+    p.add_argument("--target", required=True, choices=TARGETS)
+    p.add_argument("--source", required=True)
+    p.add_argument("--toolchains", required=True)
+    p.add_argument("--build", required=True)
+    p.add_argument("--prefix", required=True)
+    p.add_argument("--controllers", required=True)
+    p.add_argument("--vectors", required=True)
+    p = sub.add_parser("run")
+    p.add_argument("--target", required=True, choices=TARGETS)
+    p.add_argument("--controller", required=True)
+    p.add_argument("--images", required=True)
+    p.add_argument("--plugin")
+    p.add_argument("--results", required=True)
+    p.add_argument("--reference")
+    p.add_argument("--package-build")
+    p.add_argument("--timeout", type=int, default=300)
+    p = sub.add_parser("symbols")
+    p.add_argument("--target", required=True, choices=TARGETS)
+    p.add_argument("--prefix", required=True)
+    p.add_argument("--package-build")
+    p.add_argument("--images", required=True)
+    p.add_argument("--results", required=True)
+    p = sub.add_parser("float")
+    p.add_argument("--results", required=True)
+    p = sub.add_parser("consumer")
+    p.add_argument("--source", required=True)
+    p.add_argument("--build", required=True)
+    p.add_argument("--prefix", required=True)
+    p = sub.add_parser("report")
+    p.add_argument("--results", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--check", action="store_true")
+    p.add_argument("--skipped", nargs="*")
+    p = sub.add_parser("skip")
+    p.add_argument("--reason", required=True)
+    p.add_argument("--tools", nargs="*", default=[])
+    a = ap.parse_args()
+    for key in ("source", "toolchains", "build", "prefix", "vectors", "images", "plugin", "results", "reference",
+                "package_build", "out"):
+        if getattr(a, key, None):
+            setattr(a, key, os.path.abspath(getattr(a, key)))
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    return {"package": cmd_package, "image": cmd_image, "run": cmd_run, "symbols": cmd_symbols, "float": cmd_float,
+            "consumer": cmd_consumer, "report": cmd_report, "skip": cmd_skip}[a.cmd](a) or 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
