@@ -459,6 +459,9 @@ def cmd_symbols(a):
     for path, what in checks:
         bad = forbidden(symbols_of(nm, path))
         rel = os.path.relpath(path, a.images if path.startswith(a.images) else a.prefix)
+        m = re.match(r"CMakeFiles/(\w+)\.dir/.*/([^/]+)$", rel)
+        if m:  # an object: name it by its target, without the build's absolute path
+            rel = f"{m.group(1)}/{m.group(2)}"
         result["checked"].append(rel)
         if bad:
             ok = False
@@ -562,6 +565,21 @@ def cmd_skip(a):
 
 
 # ---------------------------------------------------------------------------------------------
+def source_state():
+    """The commit measured, and the measured sources that differ from it (runtime/, the two controllers)."""
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    git = ["git", "-C", root]
+    try:
+        commit = subprocess.run(git + ["rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                check=True).stdout.strip()
+        dirty = subprocess.run(git + ["status", "--porcelain", "--", "runtime", "generated/koch2017",
+                                      "generated/koch2017_float", "tests/targets", "cmake"],
+                               capture_output=True, text=True, check=True).stdout.split("\n")
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return {"commit": commit, "dirty": [line[3:] for line in dirty if line.strip()]}
+
+
 def cmd_report(a):
     import report  # tests/targets/report.py: the document text
     results = {}
@@ -579,7 +597,7 @@ def cmd_report(a):
     if os.path.exists(os.path.join(a.results, "float_vs_double.json")):
         fvd = json.load(open(os.path.join(a.results, "float_vs_double.json")))["summary"]
     text, misses = report.render(TARGETS, results, symbols, fvd, budget=STACK_BUDGET, sample_time=SAMPLE_TIME,
-                                 float_tolerance=FLOAT_TOLERANCE, flags=FLAGS, skipped=a.skipped or [])
+                                 float_tolerance=FLOAT_TOLERANCE, flags=FLAGS, source=source_state())
     with open(a.out, "w") as f:
         f.write(text)
     log(f"wrote {a.out}")
@@ -633,11 +651,11 @@ def main():
     p.add_argument("--results", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--check", action="store_true")
-    p.add_argument("--skipped", nargs="*")
     p = sub.add_parser("skip")
     p.add_argument("--reason", required=True)
     p.add_argument("--tools", nargs="*", default=[])
     a = ap.parse_args()
+    sys.dont_write_bytecode = True  # no __pycache__ in the source tree (report.py is imported)
     for key in ("source", "toolchains", "build", "prefix", "vectors", "images", "plugin", "results", "reference",
                 "package_build", "out"):
         if getattr(a, key, None):
