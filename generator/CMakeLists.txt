@@ -11,6 +11,7 @@ add_library(holdfast_generator STATIC
   src/sha256.cpp
   src/spec.cpp
   src/trim.cpp
+  src/unconstrained.cpp
   src/write.cpp)
 add_library(holdfast::generator ALIAS holdfast_generator)
 target_include_directories(holdfast_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,7 @@
 #include "holdfast/gen/emit.hpp"
 
+#include "holdfast/gen/unconstrained.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -182,6 +184,12 @@ class Emitter {
             fmt::format("Steady-state Kalman gain L_x (filter form); error dynamics spectral radius {:.6g}.", of.observer_spectral_radius));
       Array(out, "kObserverDisturbanceGain", of.observer_disturbance_gain, "Steady-state Kalman gain L_d.");
     }
+    const UnconstrainedMap unc = ComputeUnconstrainedMap(qp, is_float_ ? std::ldexp(1.0, -24) : std::ldexp(1.0, -53));
+    Array(out, "kUnconstrainedMap", unc.map,
+          "K = −H⁻¹ [Fx Fr Fw Fd]: U_unc = K z + k0, z = [x − x_p; x_ref − x_p; vec(preview); d̂] (common case).");
+    Array(out, "kUnconstrainedConstant", unc.constant.transpose(), "k0 = −H⁻¹ f0.");
+    Array(out, "kUnconstrainedColumnError", unc.column_error.transpose(),
+          "c_j: |fl(K z + k0) − U_unc| ≤ Σ c_j |z_j| + c_0 componentwise (rounding of the map and of its evaluation).");
     out += "constexpr Problem MakeProblem() {\n  Problem p{};\n";
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
@@ -191,6 +199,9 @@ class Emitter {
     out += "  p.state_map = kStateMap;\n  p.reference_map = kReferenceMap;\n";
     out += fmt::format("  p.preview_map = {};\n", qp.num_previewed > 0 ? "kPreviewMap" : "nullptr");
     out += "  p.constant_term = kConstantTerm;\n";
+    out += "  p.unconstrained_map = kUnconstrainedMap;\n  p.unconstrained_constant = kUnconstrainedConstant;\n";
+    out += "  p.unconstrained_column_error = kUnconstrainedColumnError;\n";
+    out += fmt::format("  p.unconstrained_constant_error = {};\n", Number(unc.constant_error));
     if (g_.offset_free) {
       out += "  p.disturbance_map = kDisturbanceMap;\n  p.observer_state = kObserverState;\n";
       out += "  p.observer_input = kObserverInput;\n";

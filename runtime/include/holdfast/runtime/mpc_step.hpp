@@ -30,6 +30,7 @@
 ///   column of last time's preview, then solve with x̂ and f += Fd d̂. The first step after
 ///   MpcReset() starts from x̂ = x_measured − x_p, d̂ = 0.
 
+#include <cmath>
 #include <limits>
 
 #include <Eigen/Core>
@@ -68,6 +69,8 @@ struct MpcProblem {
     DecisionVector solution;       ///< U* of the last step
     DecisionVector warm_start;     ///< shifted previous solution
     DecisionVector lower, upper;   ///< the bounds of the last step's QP (deviation from trim)
+    Eigen::Matrix<Scalar, 2 * Nx + Np * N + Nd, 1> parameters;  ///< z of the unconstrained map
+    DecisionVector unconstrained;  ///< K z + k0 of the last step
     bool has_solution = false;     ///< whether `solution` may seed the next step
     InputVector previous_thrust = InputVector::Zero();  ///< F[k−1], absolute (rate limits)
     bool has_previous_thrust = false;                   ///< false: F[k−1] = F_trim
@@ -92,6 +95,11 @@ struct MpcProblem {
   const Scalar* reference_map = nullptr;     ///< Fr (Nu·N × Nx)
   const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
   const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
+  // The unconstrained minimiser as one map (generator/include/holdfast/gen/unconstrained.hpp).
+  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × (2 Nx + Np·N + Nd)), row-major
+  const Scalar* unconstrained_constant = nullptr;     ///< k0 (Nu·N)
+  const Scalar* unconstrained_column_error = nullptr; ///< c_j (2 Nx + Np·N + Nd)
+  Scalar unconstrained_constant_error = Scalar(0);    ///< c_0
   // Offset-free data (nullptr when Nd = 0).
   const Scalar* disturbance_map = nullptr;   ///< Fd (Nu·N × Nd)
   const Scalar* observer_state = nullptr;    ///< A (Nx × Nx)
@@ -138,6 +146,32 @@ void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, 
     if (previous - reach > low) low = previous - reach;
     if (previous + reach < high) high = previous + reach;
   }
+}
+
+/// The thrust from w.solution and the memory the next step needs.
+template <typename Problem>
+void FinishStep(const Problem& p, typename Problem::Workspace& w, const typename Problem::PreviewMatrix& preview,
+                typename Problem::InputVector& thrust) noexcept {
+  using Scalar = typename Problem::Scalar;
+  w.has_solution = true;
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    // Clamp: F_trim + lb can round one ulp past the absolute (or rate) bound.
+    Scalar low, high;
+    StageBounds(p, w, i, 0, low, high);
+    thrust(i) = Clamp(p.trim_input[i] + w.solution(i), low, high);
+  }
+  w.previous_thrust = thrust;
+  w.has_previous_thrust = true;
+  if constexpr (Problem::kNumEstimated > 0) {
+    for (int i = 0; i < Problem::kNumInputs; ++i) w.previous_input(i) = thrust(i) - p.trim_input[i];
+    if constexpr (Problem::kNumPreviewed > 0) w.previous_preview = preview.col(0);
+  }
+}
+
+template <typename Scalar>
+Scalar SqrtOf(Scalar value) noexcept {
+  using std::sqrt;
+  return sqrt(value);
 }
 
 template <typename Problem>
@@ -219,6 +253,52 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     }
     deviation = w.state_estimate;
   }
+  w.lower = DecisionMap(p.deviation_lower);
+  w.upper = DecisionMap(p.deviation_upper);
+  if (p.rate_limit != nullptr) {
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < Nu; ++i) {
+        Scalar low, high;
+        detail::StageBounds(p, w, i, j, low, high);
+        // Both intervals contain F[k−1] (it was returned within the bounds), so low ≤ high.
+        w.lower(j * Nu + i) = low - p.trim_input[i];
+        w.upper(j * Nu + i) = high - p.trim_input[i];
+      }
+    }
+  }
+
+  // Common case first: the unconstrained minimiser from one precomputed map, certified a priori
+  // (unconstrained.hpp). If it sits inside the box by more than its rounding bound, it is the
+  // QP's solution and neither f, H nor the solver are needed.
+  if (p.unconstrained_map != nullptr) {
+    constexpr int Nq = 2 * Nx + Np * N + Nd;
+    using ParameterMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nq, Nq == 1 ? Eigen::ColMajor : kRowMajor>>;
+    using ParameterVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nq, 1>>;
+    w.parameters.template head<Nx>() = deviation;
+    w.parameters.template segment<Nx>(Nx) = x_reference - x_p;
+    if constexpr (Np > 0) {
+      w.parameters.template segment<Np * N>(2 * Nx) = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>(preview.data());
+    }
+    if constexpr (Nd > 0) w.parameters.template tail<Nd>() = w.disturbance_estimate;
+    w.unconstrained.noalias() = ParameterMap(p.unconstrained_map) * w.parameters;
+    w.unconstrained += DecisionMap(p.unconstrained_constant);
+    const Scalar error =
+        ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
+    const Scalar bound = error * detail::SqrtOf(Scalar(Nz));
+    bool interior = bound <= p.tolerance;
+    for (int i = 0; i < Nz && interior; ++i) {
+      // Written so that NaN fails the test.
+      interior = w.unconstrained(i) - error > w.lower(i) && w.unconstrained(i) + error < w.upper(i);
+    }
+    if (interior) {
+      w.solution = w.unconstrained;
+      StepInfo info;
+      info.status = SolveStatus::kConverged;
+      info.optimality = static_cast<double>(bound);
+      detail::FinishStep(p, w, preview, thrust);
+      return info;
+    }
+  }
   w.linear.noalias() = StateMap(p.state_map) * deviation;
   w.linear.noalias() += StateMap(p.reference_map) * (x_reference - x_p);
   if constexpr (Np > 0) {
@@ -238,19 +318,6 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
     warm = &w.warm_start;
   }
-  w.lower = DecisionMap(p.deviation_lower);
-  w.upper = DecisionMap(p.deviation_upper);
-  if (p.rate_limit != nullptr) {
-    for (int j = 0; j < N; ++j) {
-      for (int i = 0; i < Nu; ++i) {
-        Scalar low, high;
-        detail::StageBounds(p, w, i, j, low, high);
-        // Both intervals contain F[k−1] (it was returned within the bounds), so low ≤ high.
-        w.lower(j * Nu + i) = low - p.trim_input[i];
-        w.upper(j * Nu + i) = high - p.trim_input[i];
-      }
-    }
-  }
   const BoxQpData<Scalar, Nz> data =
       MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
   BoxQpSettings<Scalar> settings;
@@ -264,19 +331,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     detail::SafeThrust(p, w, thrust);
     return info;
   }
-  w.has_solution = true;
-  for (int i = 0; i < Nu; ++i) {
-    // Clamp: F_trim + lb can round one ulp past the absolute (or rate) bound.
-    Scalar low, high;
-    detail::StageBounds(p, w, i, 0, low, high);
-    thrust(i) = detail::Clamp(p.trim_input[i] + w.solution(i), low, high);
-  }
-  w.previous_thrust = thrust;
-  w.has_previous_thrust = true;
-  if constexpr (Nd > 0) {
-    for (int i = 0; i < Nu; ++i) w.previous_input(i) = thrust(i) - p.trim_input[i];
-    if constexpr (Np > 0) w.previous_preview = preview.col(0);
-  }
+  detail::FinishStep(p, w, preview, thrust);
   return info;
 }
 
