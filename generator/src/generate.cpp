@@ -28,7 +28,7 @@ void AppendBits(std::string& out, const Eigen::MatrixXd& m) {
 GeneratedController Generate(const ControllerSpec& spec) {
   GeneratedController g;
   g.spec = spec;
-  g.model = FindModel(spec.model_name, spec.thruster_time_constant);
+  g.model = FindModel(spec.model_name, spec.thruster_time_constant, spec.vehicle_file);
   const int nu = g.model.num_inputs;
 
   g.input_lower = spec.input_lower;
@@ -46,7 +46,7 @@ GeneratedController Generate(const ControllerSpec& spec) {
   }
   if (spec.thruster_time_constant > 0.0) {
     // Trim the vehicle alone; at the equilibrium the thrusters deliver what they are commanded.
-    const ModelAdapter vehicle = FindModel(spec.model_name);
+    const ModelAdapter vehicle = FindModel(spec.model_name, 0.0, spec.vehicle_file);
     g.trim = FindTrim(vehicle, spec.operating_state.head(vehicle.num_states), g.input_lower, g.input_upper);
     g.spec.operating_state.tail(nu) = g.trim.input;
   } else {

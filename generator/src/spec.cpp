@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -275,8 +276,18 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
 
   // [model]
   const toml::table* model_table = r.Table("model", true);
-  r.RejectUnknownKeys(*model_table, "model", {"name", "thruster_time_constant"});
+  r.RejectUnknownKeys(*model_table, "model", {"name", "thruster_time_constant", "vehicle"});
   spec.model_name = r.String(model_table, "model", "name", nullptr);
+  if (model_table->get("vehicle") != nullptr) {
+    if (spec.model_name != kVehicleFileModel) {
+      Fail(path, "[model].vehicle", fmt::format("model \"{}\" does not read a vehicle file", spec.model_name),
+           "set name = \"fossen\" to use the file, or drop vehicle (registered models know their file)");
+    }
+    const std::string vehicle = r.String(model_table, "model", "vehicle", nullptr);
+    spec.vehicle_file = (std::filesystem::path(path).parent_path() / vehicle).lexically_normal().string();
+  } else if (spec.model_name == kVehicleFileModel) {
+    Fail(path, "[model].vehicle", "missing field", "give the vehicle file, relative to this spec, e.g. vehicle = \"../models/vehicles/koch2017.toml\"");
+  }
   const double no_lag = 0.0;
   spec.thruster_time_constant = r.Number(model_table, "model", "thruster_time_constant", &no_lag,
                                          "give the thrusters' first-order time constant in seconds, e.g. 0.1");
@@ -286,8 +297,9 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   }
   ModelAdapter model;
   try {
-    model = FindModel(spec.model_name, spec.thruster_time_constant);
-  } catch (const std::invalid_argument&) {
+    model = FindModel(spec.model_name, spec.thruster_time_constant, spec.vehicle_file);
+  } catch (const std::invalid_argument& e) {
+    if (std::string_view(e.what()).rfind("FindModel(): unknown model", 0) != 0) throw;  // a vehicle file's own error
     Fail(path, "[model].name", fmt::format("unknown model \"{}\"", spec.model_name),
          fmt::format("use one of the registered models ({})", models::kModelNames));
   }

@@ -126,8 +126,13 @@ ModelAdapter WithThrusterLag(const ModelAdapter& base, const Model& model, doubl
   return a;
 }
 
-/// The registered model called `name`, with a thruster lag when `thruster_time_constant` > 0.
-/// Throws std::invalid_argument listing the known names.
-ModelAdapter FindModel(const std::string& name, double thruster_time_constant = 0.0);
+/// The registered model called `name` (models/registry.hpp; vehicle-file models read their
+/// file from the source tree), or with name "fossen" the FossenModel of the vehicle file at
+/// `vehicle_file` (gen/vehicle_file.hpp), with a thruster lag when `thruster_time_constant` > 0.
+/// Throws std::invalid_argument listing the known names, or naming the vehicle file's error.
+ModelAdapter FindModel(const std::string& name, double thruster_time_constant = 0.0, const std::string& vehicle_file = "");
+
+/// The model name of the generic vehicle-file route.
+inline constexpr const char* kVehicleFileModel = "fossen";
 
 }  // namespace holdfast::gen

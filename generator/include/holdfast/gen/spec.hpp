@@ -30,7 +30,8 @@ struct ControllerSpec {
   std::string cpp_namespace;     ///< full C++ namespace of the emitted code
   ScalarType scalar = ScalarType::kDouble;
 
-  std::string model_name;        ///< a name known to models/registry.hpp
+  std::string model_name;        ///< a name known to models/registry.hpp, or "fossen"
+  std::string vehicle_file;      ///< model "fossen": the vehicle file, resolved against the spec's folder
   double thruster_time_constant = 0.0;  ///< > 0: predict with first-order thruster lag [s]
 
   Eigen::VectorXd operating_state;   ///< x_p, linearisation state [model state units]
