@@ -333,7 +333,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
         w.multipliers(p) = bound_of(i) - w.unconstrained(i);
       }
       const int a = w.num_active;  // w_A = T Tᵀ (b_A − U_unc,A)
-      w.row.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a).transpose() * w.multipliers.head(a);
+      w.row.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a).transpose().lazyProduct(w.multipliers.head(a));  // lazyProduct: no heap fallback
       w.multipliers.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a) * w.row.head(a);
       int worst = -1;
       Scalar worst_value = Scalar(0);
