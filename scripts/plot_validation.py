@@ -4,7 +4,10 @@
 usage: plot_validation.py OUT_DIR
 Reads OUT_DIR/summary.csv and OUT_DIR/<run>.csv; writes OUT_DIR/<run>.png (position and
 orientation panels), OUT_DIR/input_usage_{pitch,surge}.png (Figs 4.14 and 4.25) and
-OUT_DIR/peak_vs_certainty.png. Needs Debian's python3-matplotlib (run with /usr/bin/python3).
+OUT_DIR/peak_vs_certainty.png; for the arm scenario (docs/vehicles.md) also
+OUT_DIR/input_usage_arm_bluerov2.png (vertical thrusters, pitch and roll) and
+OUT_DIR/arm_wrench.png (the Reach Alpha 5's wrench on the BlueROV2). Needs Debian's
+python3-matplotlib (run with /usr/bin/python3).
 """
 import csv
 import math
@@ -27,9 +30,17 @@ def column(rows, name, scale=1.0):
     return [float(r[name]) * scale for r in rows]
 
 
+ARM_SCENARIOS = ("arm_bluerov2",)
+SCENARIO_TITLES = {"arm_bluerov2": "BlueROV2 Heavy with the Reach Alpha 5 task"}
+
+
 def title_of(run_id):
     """'pitch_mpc_offset_free_c050_rate25_lag0.1' -> 'pitch disturbance, offset-free MPC (c=50%), rate limit 25 N, lag 0.1 s'."""
-    scenario, rest = run_id.split("_", 1)
+    scenario = next((a for a in ARM_SCENARIOS if run_id.startswith(a + "_")), None)
+    if scenario is not None:
+        rest = run_id[len(scenario) + 1:]
+    else:
+        scenario, rest = run_id.split("_", 1)
     extras = []
     parts = rest.split("_")
     while parts and (parts[-1].startswith("rate") or parts[-1].startswith("lag")):
@@ -42,7 +53,7 @@ def title_of(run_id):
     label = names.get("_".join(parts), "_".join(parts).replace("_", " "))
     if certainty is not None:
         label += f" (c={certainty}%)"
-    return ", ".join([f"{scenario} disturbance", label] + extras)
+    return ", ".join([SCENARIO_TITLES.get(scenario, f"{scenario} disturbance"), label] + extras)
 
 
 def plot_run(out, run_id):
@@ -100,10 +111,64 @@ def plot_input_usage(out, scenario, mpc_id, pilim_id):
     plt.close(fig)
 
 
-def plot_peaks(out, summary):
+def plot_arm_input_usage(out, scenario, mpc_id, pilim_id):
+    """Pitch, roll and the four vertical thrusters (T5-T8) during the arm task, MPC and PILIM."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-    for ax, scenario in zip(axes, ("pitch", "surge")):
-        key, unit = ("peak_abs_theta_deg", "peak |θ| [deg]") if scenario == "pitch" else ("peak_abs_x_m", "peak |x| [m]")
+    for ax, run_id in zip(axes, (mpc_id, pilim_id)):
+        path = os.path.join(out, run_id + ".csv")
+        if not os.path.exists(path):
+            continue
+        rows = read_csv(path)
+        t = column(rows, "time_s")
+        ax.plot(t, column(rows, "theta", 180.0 / math.pi), color="black", label="θ")
+        ax.plot(t, column(rows, "phi", 180.0 / math.pi), color="gray", label="φ")
+        ax.set_ylabel("orientation [deg]")
+        ax.set_xlabel("time [s]")
+        ax.grid(True, alpha=0.3)
+        twin = ax.twinx()
+        for name in ("T5", "T6", "T7", "T8"):
+            twin.step(t, column(rows, name), where="post", label=name)
+        twin.set_ylabel("vertical thruster force [N]")
+        lines = ax.get_legend_handles_labels()
+        lines2 = twin.get_legend_handles_labels()
+        ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="best", fontsize="small")
+        ax.set_title(title_of(run_id), fontsize="medium")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, f"input_usage_{scenario}.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_arm_wrench(out, run_id):
+    """The arm's wrench on the vehicle: the disturbance columns w1..w6 of an arm run."""
+    path = os.path.join(out, run_id + ".csv")
+    if not os.path.exists(path):
+        return
+    rows = read_csv(path)
+    t = column(rows, "time_s")
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 3.8))
+    for name, label in (("w1", "X (surge)"), ("w2", "Y (sway)"), ("w3", "Z (heave)")):
+        ax1.plot(t, column(rows, name), label=label)
+    ax1.set_ylabel("force on the vehicle [N]")
+    for name, label in (("w4", "K (roll)"), ("w5", "M (pitch)"), ("w6", "N (yaw)")):
+        ax2.plot(t, column(rows, name), label=label)
+    ax2.set_ylabel("moment on the vehicle [N m]")
+    for ax in (ax1, ax2):
+        ax.set_xlabel("time [s]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best")
+    fig.suptitle("Reach Alpha 5 on the BlueROV2 Heavy: stow, reach forward, grasp, stow (RNEA, body frame)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "arm_wrench.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_peaks(out, summary):
+    scenarios = [s for s in ("pitch", "surge") + ARM_SCENARIOS if any(r["scenario"] == s for r in summary)]
+    if not scenarios:
+        return
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(5.5 * len(scenarios), 3.8), squeeze=False)
+    for ax, scenario in zip(axes[0], scenarios):
+        key, unit = ("peak_abs_x_m", "peak |x| [m]") if scenario == "surge" else ("peak_abs_theta_deg", "peak |θ| [deg]")
         rows = [r for r in summary if r["scenario"] == scenario]
         for controller, marker in (("mpc", "o-"), ("mpc_offset_free", "s-")):
             pts = sorted((float(r["certainty"]) * 100, float(r[key])) for r in rows
@@ -119,7 +184,7 @@ def plot_peaks(out, summary):
         ax.set_yscale("log")
         ax.set_xlabel("certainty c [%]")
         ax.set_ylabel(unit)
-        ax.set_title(f"{scenario} disturbance")
+        ax.set_title(SCENARIO_TITLES.get(scenario, f"{scenario} disturbance"), fontsize="medium")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(loc="best")
     fig.tight_layout()
@@ -136,7 +201,12 @@ def main():
         if name.endswith(".csv") and name != "summary.csv":
             plot_run(out, name[:-4])
     for scenario in ("pitch", "surge"):
-        plot_input_usage(out, scenario, f"{scenario}_mpc_c100", f"{scenario}_pilim")
+        if any(r["scenario"] == scenario for r in summary):
+            plot_input_usage(out, scenario, f"{scenario}_mpc_c100", f"{scenario}_pilim")
+    for scenario in ARM_SCENARIOS:
+        if any(r["scenario"] == scenario for r in summary):
+            plot_arm_input_usage(out, scenario, f"{scenario}_mpc_c100", f"{scenario}_pilim")
+            plot_arm_wrench(out, f"{scenario}_open_loop")
     plot_peaks(out, summary)
 
 

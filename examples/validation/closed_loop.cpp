@@ -8,6 +8,7 @@
 
 #include "holdfast/models/simulator.hpp"
 #include "holdfast/models/thruster_lag.hpp"
+#include "arm_scenario.hpp"
 #include "koch2017/koch2017.hpp"
 
 namespace holdfast::validation {
@@ -77,6 +78,9 @@ void Simulate(const RunSpec& spec, Controller& controller, const Initial& initia
   history.reserve(static_cast<size_t>(steps));
   auto account = [&](const State& state, const Thrust* thrust) {
     m.peak_abs_theta_deg = std::max(m.peak_abs_theta_deg, std::abs(state(Model::kPitch)) * kRadToDeg);
+    m.peak_abs_phi_deg = std::max(m.peak_abs_phi_deg, std::abs(state(Model::kRoll)) * kRadToDeg);
+    m.peak_abs_psi_deg = std::max(m.peak_abs_psi_deg, std::abs(state(Model::kYaw)) * kRadToDeg);
+    m.peak_abs_y_m = std::max(m.peak_abs_y_m, std::abs(state(Model::kEast)));
     m.peak_abs_x_m = std::max(m.peak_abs_x_m, std::abs(state(Model::kNorth)));
     m.peak_abs_z_m = std::max(m.peak_abs_z_m, std::abs(state(Model::kDown)));
     if (thrust) m.max_abs_thrust_n = std::max(m.max_abs_thrust_n, thrust->cwiseAbs().maxCoeff());
@@ -104,6 +108,7 @@ void Simulate(const RunSpec& spec, Controller& controller, const Initial& initia
 }  // namespace
 
 RunResult RunClosedLoop(const RunSpec& spec) {
+  if (spec.scenario.arm) return RunArmClosedLoop(spec);
   const Scenario& s = spec.scenario;
   // Runs with a rate limit use the thruster-aware controllers (rate limit and lag model built in).
   const bool rate_limited = spec.rate_limit > 0.0;
@@ -122,6 +127,7 @@ RunResult RunClosedLoop(const RunSpec& spec) {
   }
   RunResult result;
   result.spec = spec;
+  result.thrust_names = {"F1", "F2", "F3", "F4", "F5", "F6"};
   RunMetrics& m = result.metrics;
   std::vector<Pending> pending;
   State x = State::Zero();
@@ -133,7 +139,7 @@ RunResult RunClosedLoop(const RunSpec& spec) {
   }
   result.samples = controller->samples();
   for (const Pending& p : pending) {
-    result.rows.push_back({p.time, p.state, p.thrust, p.w, p.samples > 0 ? &result.samples[p.samples - 1] : nullptr});
+    result.rows.push_back({p.time, p.state, Eigen::VectorXd(p.thrust), p.w, p.samples > 0 ? &result.samples[p.samples - 1] : nullptr});
   }
   m.final_pose_error = x.tail<6>().cwiseAbs().maxCoeff();
   m.final_theta_deg = x(Model::kPitch) * kRadToDeg;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// One closed-loop run: the nonlinear koch2017 plant (RK4 at the scenario's plant step, from
-/// the trim equilibrium) with a controller, and the figures the summary reports.
+/// the trim equilibrium) with a controller, and the figures the summary reports. Arm scenarios
+/// (Scenario::arm set) run the BlueROV2 Heavy instead (arm_scenario.hpp).
 
 #include <optional>
 #include <string>
@@ -30,7 +31,7 @@ struct RunSpec {
 struct LogRow {
   double time = 0.0;
   State state;
-  Thrust thrust;
+  Eigen::VectorXd thrust;  ///< one entry per thruster (6 for koch2017, 8 for the BlueROV2 Heavy)
   Vector6 disturbance;
   const SampleRecord* sample = nullptr;  ///< latest MPC sample, or nullptr
 };
@@ -41,6 +42,7 @@ struct RunMetrics {
   double max_abs_thrust_n = 0.0;
   double max_rate_n = 0.0;   ///< largest |F(t) − F(t − 0.2 s)| of the commanded thrust [N]
   double final_pose_error = 0.0;  ///< max |η_i| at the end [m, rad]
+  double peak_abs_phi_deg = 0.0, peak_abs_psi_deg = 0.0, peak_abs_y_m = 0.0;  ///< printed, not in summary.csv
   std::optional<double> solve_us_median, solve_us_max;
   int invalid_samples = 0, capped_samples = 0;  ///< MPC steps with invalid-input / max-iterations status
   int max_newton_iterations = 0, max_gradient_iterations = 0;
@@ -48,6 +50,7 @@ struct RunMetrics {
 
 struct RunResult {
   RunSpec spec;
+  std::vector<std::string> thrust_names;  ///< CSV column names of LogRow::thrust
   std::vector<LogRow> rows;
   std::vector<SampleRecord> samples;
   RunMetrics metrics;

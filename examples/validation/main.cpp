@@ -1,5 +1,7 @@
 // holdfast-validate: the thesis's closed-loop experiments (section 4.2) with the generated
-// koch2017 controller, PILIM and open loop, against the nonlinear plant. docs/validation.md.
+// koch2017 controller, PILIM and open loop, against the nonlinear plant (docs/validation.md);
+// and the BlueROV2 Heavy with its Reach Alpha 5 at work (docs/vehicles.md §6).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -10,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "arm_scenario.hpp"
 #include "closed_loop.hpp"
 #include "report.hpp"
 
@@ -18,9 +21,10 @@ namespace {
 using namespace holdfast::validation;
 
 int Run(int argc, char** argv) {
-  CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 controller (docs/validation.md)."};
+  CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 and bluerov2_heavy controllers "
+               "(docs/validation.md, docs/vehicles.md)."};
   std::string out = "out/validation";
-  std::vector<std::string> scenarios{"pitch", "surge"};
+  std::vector<std::string> scenarios{"pitch", "surge", "arm_bluerov2"};
   std::vector<std::string> controllers{"open_loop", "pilim", "mpc", "mpc_offset_free"};
   std::vector<double> certainties{100, 99, 95, 90, 80, 70, 50, 0};
   bool no_plots = false;
@@ -28,11 +32,12 @@ int Run(int argc, char** argv) {
   double rate_limit = kGeneratedRateLimit, thruster_lag = 0.1;
   int log_every = 10;
   app.add_option("--out", out, "output folder")->capture_default_str();
-  app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge")->capture_default_str()
-      ->check(CLI::IsMember({"pitch", "surge"}));
+  app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge, arm_bluerov2")->capture_default_str()
+      ->check(CLI::IsMember({"pitch", "surge", "arm_bluerov2"}));
   app.add_option("--controller", controllers, "controllers: open_loop, pilim, mpc, mpc_offset_free")->capture_default_str()
       ->check(CLI::IsMember({"open_loop", "pilim", "mpc", "mpc_offset_free"}));
-  app.add_option("--certainty", certainties, "MPC certainty factors c [%]")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  app.add_option("--certainty", certainties, "MPC certainty factors c [%] (arm_bluerov2 default: 100 50 0)")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   app.add_option("--log-every", log_every, "plant steps (1 ms) between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", no_plots, "write CSVs only");
   app.add_flag("--thesis-only", no_extensions, "skip the rate-limit / thruster-lag runs");
@@ -45,22 +50,25 @@ int Run(int argc, char** argv) {
     return app.exit(e);
   }
 
-  std::vector<RunSpec> specs;
-  for (const std::string& name : scenarios) {
-    const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
+  const auto add_runs = [&](const Scenario& scenario, const std::vector<double>& percentages, std::vector<RunSpec>& to) {
     for (const std::string& c : controllers) {
       if (c == "mpc" || c == "mpc_offset_free") {
         const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
-        for (double certainty : certainties) specs.push_back({scenario, kind, certainty / 100.0, log_every, 0.0, 0.0});
+        for (double certainty : percentages) to.push_back({scenario, kind, certainty / 100.0, log_every, 0.0, 0.0});
       } else {
-        specs.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every, 0.0, 0.0});
+        to.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every, 0.0, 0.0});
       }
     }
+  };
+  std::vector<RunSpec> specs;
+  for (const std::string& name : scenarios) {
+    if (name == "pitch" || name == "surge") add_runs(name == "pitch" ? PitchScenario() : SurgeScenario(), certainties, specs);
   }
   // Beyond the thesis: a thruster rate limit in the controllers and a first-order thruster lag in
   // the plant, for MPC and offset-free MPC at full and no preview, and PILIM (same lag, slew-limited).
   if (!no_extensions) {
     for (const std::string& name : scenarios) {
+      if (name != "pitch" && name != "surge") continue;  // no thruster-aware BlueROV2 controller
       const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
       for (const std::string& c : controllers) {
         if (c == "pilim") specs.push_back({scenario, ControllerKind::kPilim, 0.0, log_every, rate_limit, thruster_lag});
@@ -70,14 +78,25 @@ int Run(int argc, char** argv) {
       }
     }
   }
+  // Beyond the thesis, after its runs: the BlueROV2 Heavy with the Reach Alpha 5 (docs/vehicles.md),
+  // at c = 100, 50, 0 % unless --certainty is given.
+  if (std::find(scenarios.begin(), scenarios.end(), "arm_bluerov2") != scenarios.end()) {
+    add_runs(ArmBlueRov2Scenario(), app.count("--certainty") > 0 ? certainties : std::vector<double>{100, 50, 0}, specs);
+  }
   std::filesystem::create_directories(out);
   std::vector<RunResult> runs;
   for (size_t i = 0; i < specs.size(); ++i) {
     RunResult run = RunClosedLoop(specs[i]);
     const std::string csv = fmt::format("{}/{}.csv", out, run.spec.Id());
     WriteRunCsv(csv, run);
-    fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
-               run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
+    if (run.spec.scenario.arm) {
+      fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |phi| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1,
+                 specs.size(), run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_phi_deg,
+                 run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
+    } else {
+      fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
+                 run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
+    }
     run.rows.clear();  // the CSV has them; keep memory flat
     runs.push_back(std::move(run));
   }

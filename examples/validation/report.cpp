@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -44,12 +45,14 @@ std::string ThesisFigure(const RunSpec& s) {
 void WriteRunCsv(const std::string& path, const RunResult& run) {
   File f(path);
   const bool mpc = run.spec.controller == ControllerKind::kMpc || run.spec.controller == ControllerKind::kMpcOffsetFree;
-  std::fprintf(f.handle, "time_s,u,v,w,p,q,r,x,y,z,phi,theta,psi,F1,F2,F3,F4,F5,F6,w1,w2,w3,w4,w5,w6%s\n",
+  std::string thrusts;
+  for (const std::string& name : run.thrust_names) thrusts += name + ",";
+  std::fprintf(f.handle, "time_s,u,v,w,p,q,r,x,y,z,phi,theta,psi,%sw1,w2,w3,w4,w5,w6%s\n", thrusts.c_str(),
                mpc ? ",status,newton_iterations,gradient_iterations,optimality_N,solve_us" : "");
   for (const LogRow& row : run.rows) {
     std::string line = fmt::format("{:.3f}", row.time);
     for (int i = 0; i < 12; ++i) line += fmt::format(",{:.9g}", row.state(i));
-    for (int i = 0; i < 6; ++i) line += fmt::format(",{:.9g}", row.thrust(i));
+    for (Eigen::Index i = 0; i < row.thrust.size(); ++i) line += fmt::format(",{:.9g}", row.thrust(i));
     for (int i = 0; i < 6; ++i) line += fmt::format(",{:.9g}", row.disturbance(i));
     if (mpc && row.sample) {
       line += fmt::format(",{},{},{},{:.3g},{:.2f}", row.sample->status, row.sample->newton_iterations,
@@ -84,12 +87,42 @@ void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs
   }
 }
 
+namespace {
+
+/// The arm scenarios: every pose deviation (roll matters on the BlueROV2), no thesis figures.
+std::string ArmTable(const std::vector<RunResult>& runs) {
+  std::string out = fmt::format("\n{:<13} {:<16} {:>5} | {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} | {:>9} {:>8} {:>8}\n", "scenario",
+                                "controller", "c[%]", "|x|max[m]", "|y|max[m]", "|z|max[m]", "|phi|°", "|theta|°", "|psi|°",
+                                "|F|max[N]", "solve µs", "max µs");
+  out += std::string(128, '-') + "\n";
+  for (const RunResult& r : runs) {
+    if (!r.spec.scenario.arm) continue;
+    const RunMetrics& m = r.metrics;
+    const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
+    out += fmt::format("{:<13} {:<16} {:>5} | {:>9.3g} {:>9.3g} {:>9.3g} | {:>9.3g} {:>9.3g} {:>9.3g} | {:>9.4g} {:>8} {:>8}\n",
+                       r.spec.scenario.name, r.spec.ControllerName(), mpc ? fmt::format("{:g}", r.spec.certainty * 100) : "-",
+                       m.peak_abs_x_m, m.peak_abs_y_m, m.peak_abs_z_m, m.peak_abs_phi_deg, m.peak_abs_theta_deg,
+                       m.peak_abs_psi_deg, m.max_abs_thrust_n, Optional(m.solve_us_median), Optional(m.solve_us_max));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string ComparisonTable(const std::vector<RunResult>& runs) {
+  if (std::all_of(runs.begin(), runs.end(), [](const RunResult& r) { return r.spec.scenario.arm != nullptr; })) {
+    return ArmTable(runs);
+  }
   std::string out = fmt::format("{:<8} {:<16} {:>5} {:>6} {:>5} | {:>11} {:>11} {:>11} {:>10} {:>10} | {:>8} {:>8} | {}\n",
                                 "scenario", "controller", "c[%]", "rate", "lag", "|theta|max°", "|x|max [m]", "|z|max [m]",
                                 "|F|max [N]", "|dF|max[N]", "solve µs", "max µs", "thesis");
   out += std::string(150, '-') + "\n";
+  bool any_arm = false;
   for (const RunResult& r : runs) {
+    if (r.spec.scenario.arm) {
+      any_arm = true;
+      continue;
+    }
     const RunMetrics& m = r.metrics;
     const bool mpc = r.spec.controller == ControllerKind::kMpc || r.spec.controller == ControllerKind::kMpcOffsetFree;
     const bool thesis_setup = r.spec.rate_limit == 0.0 && r.spec.thruster_lag == 0.0;
@@ -101,6 +134,7 @@ std::string ComparisonTable(const std::vector<RunResult>& runs) {
                        m.peak_abs_x_m, m.peak_abs_z_m, m.max_abs_thrust_n, m.max_rate_n, Optional(m.solve_us_median),
                        Optional(m.solve_us_max), thesis_setup ? ThesisFigure(r.spec) : "(beyond the thesis)");
   }
+  if (any_arm) out += ArmTable(runs);
   return out;
 }
 

@@ -2,11 +2,15 @@
 /// @file
 /// The closed-loop experiments of the thesis, section 4.2: station keeping at η_ref = 0 for
 /// 40 s from the trim equilibrium while a disturbance ramps 0 → 20 between t = 5 s and 10 s and
-/// then stays, on pitch (w5, N m) or on surge (w1, N).
+/// then stays, on pitch (w5, N m) or on surge (w1, N); and beyond the thesis, the BlueROV2 Heavy
+/// holding station while its Reach Alpha 5 works (arm_scenario.hpp, docs/vehicles.md §6).
 
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
+
+#include "holdfast/models/reach_alpha5.hpp"
 
 namespace holdfast::validation {
 
@@ -20,9 +24,12 @@ struct Scenario {
   double ramp_height = 20.0;   ///< [N or N m]
   double duration = 40.0;      ///< [s]
   double plant_step = 1e-3;    ///< RK4 step [s]
+  /// The arm scenario: the vehicle is the BlueROV2 Heavy and w(t) is this task's wrench.
+  std::shared_ptr<const models::ArmTask> arm;
 
-  /// w(t): the ramp on `channel`, zero on the others.
+  /// w(t): the arm's wrench, or the ramp on `channel` (zero on the others).
   Vector6 Disturbance(double t) const {
+    if (arm) return arm->WrenchAt(t);
     Vector6 w = Vector6::Zero();
     if (t <= ramp_start) return w;
     const double level = t >= ramp_end ? 1.0 : (t - ramp_start) / (ramp_end - ramp_start);
@@ -31,7 +38,13 @@ struct Scenario {
   }
 };
 
-inline Scenario PitchScenario() { return Scenario{"pitch", 4}; }
-inline Scenario SurgeScenario() { return Scenario{"surge", 0}; }
+inline Scenario RampScenario(const char* name, int channel) {
+  Scenario s;
+  s.name = name;
+  s.channel = channel;
+  return s;
+}
+inline Scenario PitchScenario() { return RampScenario("pitch", 4); }
+inline Scenario SurgeScenario() { return RampScenario("surge", 0); }
 
 }  // namespace holdfast::validation
