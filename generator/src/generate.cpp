@@ -1,10 +1,12 @@
 #include "holdfast/gen/generate.hpp"
 
+#include <cmath>
 #include <complex>
 #include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "holdfast/gen/sha256.hpp"
 
@@ -39,9 +41,14 @@ GeneratedController Generate(const ControllerSpec& spec) {
     const Eigen::VectorXd f0 = g.model.derivative(spec.operating_state, Eigen::VectorXd::Zero(nu),
                                                   Eigen::VectorXd::Zero(g.model.num_disturbances));
     if (!f0.allFinite()) {
-      throw std::invalid_argument(fmt::format("Generate(): model {} is not finite at the operating point of {}. Fix: move "
-                                              "[operating_point].state away from the model's singularities",
-                                              g.model.name, spec.source_path));
+      int row = 0;
+      while (std::isfinite(f0(row))) ++row;
+      throw std::invalid_argument(fmt::format(
+          "Generate(): model {} is not finite at the operating point of {}: d{}/dt = {} at [operating_point].state = [{}] "
+          "with zero input. Fix: move [operating_point].state away from the model's singularities and overflow "
+          "(velocities of a few m/s, |theta| < pi/2)",
+          g.model.name, spec.source_path, g.model.states[static_cast<size_t>(row)].name, f0(row),
+          fmt::join(spec.operating_state.data(), spec.operating_state.data() + spec.operating_state.size(), ", ")));
     }
   }
   if (spec.thruster_time_constant > 0.0) {

@@ -122,6 +122,15 @@ TEST_CASE("Spec error: terminal = dare with an unstabilisable pair is an error")
   CHECK(m.find("use terminal = \"Q\"") != std::string::npos);
 }
 
+TEST_CASE("Spec error: a model output that is not finite at the operating point names the point and the fix") {
+  // Surge velocity 1e200 m/s: the quadratic damping X_uu u|u| overflows to -inf.
+  const std::string m =
+      GenerateError(Replace(kValidSpec, "[horizon]", "[operating_point]\nstate = [1e200, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n[horizon]"));
+  CHECK(m.find("Generate(): model koch2017 is not finite at the operating point of bad.toml: du/dt = -inf at "
+               "[operating_point].state = [1e+200, 0, 0") != std::string::npos);
+  CHECK(m.find("move [operating_point].state away from the model's singularities") != std::string::npos);
+}
+
 TEST_CASE("Spec error: an unknown key is rejected with the allowed ones") {
   const std::string m = GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nstep = 3"));
   CHECK(m.find("[horizon].step: unknown key") != std::string::npos);

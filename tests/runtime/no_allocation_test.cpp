@@ -22,7 +22,21 @@ std::atomic<long> g_allocations{0};
 // Every Eigen stack scratch buffer (see eigen_alloca_counter.hpp) counts as an allocation.
 void HoldfastCountEigenAlloca() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 
-#if defined(__GLIBC__)
+// Under AddressSanitizer the C allocation functions belong to the sanitizer's runtime: replacing
+// them with forwards to glibc's would hand ASan-shadowed pointers to glibc's free (a crash at
+// start-up), so the sanitizer build counts operator new and Eigen's scratch buffers only.
+#if defined(__SANITIZE_ADDRESS__)
+#define HOLDFAST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HOLDFAST_UNDER_ASAN 1
+#endif
+#endif
+#ifndef HOLDFAST_UNDER_ASAN
+#define HOLDFAST_UNDER_ASAN 0
+#endif
+
+#if defined(__GLIBC__) && !HOLDFAST_UNDER_ASAN
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
