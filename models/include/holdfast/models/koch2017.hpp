@@ -25,6 +25,35 @@
 
 namespace holdfast::models {
 
+/// Relative changes of the physical parameter groups behind the appendix's coefficients, for
+/// robustness studies (all 1: the appendix exactly, bit for bit). Each velocity row of (A.2)–(A.7)
+/// is one DoF's Newton–Euler equation divided by its inertia M_ii, so
+/// - inertia[i] scales M_ii (body DoF order u v w p q r): every term of row i is divided by it and
+///   the Coriolis terms use the perturbed inertias of the DoFs they couple;
+/// - damping[i] scales the linear and quadratic damping of DoF i;
+/// - buoyancy scales the net buoyancy B − W (the restoring terms of the surge, sway and heave rows);
+/// - righting scales the metacentric moment z_B·B (the restoring terms of the roll and pitch rows).
+struct Koch2017Perturbation {
+  std::array<double, 6> inertia{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  std::array<double, 6> damping{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  double buoyancy = 1.0;
+  double righting = 1.0;
+
+  /// The appendix's inertias M_ii = 1/coefficient, split into the rigid body's part and the added
+  /// mass: m = 100 kg (A.1) in surge, sway, heave; roll has no added mass (A4 = 0); for pitch and
+  /// yaw the rigid share 19.3/(19.3 + 19.9) of eq. (2.17)'s cylinder formulas (docs/model.md §2).
+  static constexpr std::array<double, 6> kInertia{1.0 / 9.1e-3, 1.0 / 3.4e-3, 1.0 / 3.4e-3, 1.0 / 0.3, 1.0 / 0.017, 1.0 / 0.017};
+  static constexpr std::array<double, 6> kRigidShare{100.0 * 9.1e-3, 100.0 * 3.4e-3, 100.0 * 3.4e-3, 1.0, 19.3 / 39.2, 19.3 / 39.2};
+
+  /// Inertia factors from a factor on the rigid-body mass/inertia and one on each added mass:
+  /// M_ii' / M_ii = share_i · mass + (1 − share_i) · added_mass[i].
+  static std::array<double, 6> InertiaFactors(double mass, const std::array<double, 6>& added_mass) {
+    std::array<double, 6> k{};
+    for (size_t i = 0; i < 6; ++i) k[i] = kRigidShare[i] * mass + (1.0 - kRigidShare[i]) * added_mass[i];
+    return k;
+  }
+};
+
 class Koch2017 {
  public:
   static constexpr int kNumStates = 12;
@@ -39,6 +68,11 @@ class Koch2017 {
   template <typename Scalar> using Input = Eigen::Matrix<Scalar, kNumInputs, 1>;
   template <typename Scalar> using Disturbance = Eigen::Matrix<Scalar, kNumDisturbances, 1>;
   using Info = ModelInfo<kNumStates, kNumInputs, kNumDisturbances>;
+
+  Koch2017() = default;
+  /// The vehicle with perturbed parameter groups (robustness studies; the generator uses Koch2017()).
+  explicit Koch2017(const Koch2017Perturbation& perturbation) : p_(perturbation) {}
+  const Koch2017Perturbation& perturbation() const { return p_; }
 
   /// ẋ = f(x, F, w), eqs. (A.2)–(A.13) with the two fixes above. Branch-free in Scalar.
   template <typename Scalar>
@@ -58,24 +92,38 @@ class Koch2017 {
     const Scalar sth = sin(x(kPitch)), cth = cos(x(kPitch)), tth = tan(x(kPitch));
     const Scalar spsi = sin(x(kYaw)), cpsi = cos(x(kYaw));
 
+    // Perturbation factors (all exactly 1 for the appendix, which leaves every product unchanged).
+    const std::array<double, 6>& k = p_.inertia;
+    const std::array<double, 6>& d = p_.damping;
+    const double a0 = 1.0 / k[0], a1 = 1.0 / k[1], a2 = 1.0 / k[2], a3 = 1.0 / k[3], a4 = 1.0 / k[4], a5 = 1.0 / k[5];
+    constexpr double kIx = Koch2017Perturbation::kInertia[3], kIy = Koch2017Perturbation::kInertia[4];
+    constexpr double kIz = Koch2017Perturbation::kInertia[5];
+    const double pitch_coriolis = 0.94 * ((kIz * k[5] - kIx * k[3]) / (kIz - kIx)) * a4;  // (I_z − I_x)/I_y
+    const double yaw_coriolis = 0.94 * ((kIy * k[4] - kIx * k[3]) / (kIy - kIx)) * a5;    // (I_y − I_x)/I_z
+
     State<Scalar> xdot;
     // (A.2) surge
-    xdot(kSurge) = 9.1e-3 * F(0) + 9.1e-3 * F(1) + 9.1e-3 * w(0) + 0.54 * sth - 2.6 * pitch_rate * heave +
-                   2.6 * yaw_rate * sway - 9.1e-3 * surge * (28.3 * abs(surge) + 15.0);
+    xdot(kSurge) = (9.1e-3 * a0) * F(0) + (9.1e-3 * a0) * F(1) + (9.1e-3 * a0) * w(0) + (0.54 * p_.buoyancy * a0) * sth -
+                   (2.6 * k[2] * a0) * pitch_rate * heave + (2.6 * k[1] * a0) * yaw_rate * sway -
+                   (9.1e-3 * a0) * surge * ((28.3 * d[0]) * abs(surge) + 15.0 * d[0]);
     // (A.3) sway
-    xdot(kSway) = 3.4e-3 * F(2) + 3.4e-3 * F(3) + 3.4e-3 * w(1) - 3.4e-3 * sway * (675.0 * abs(sway) + 20.0) -
-                  0.2 * cth * sphi + roll_rate * heave - 0.38 * yaw_rate * surge;
+    xdot(kSway) = (3.4e-3 * a1) * F(2) + (3.4e-3 * a1) * F(3) + (3.4e-3 * a1) * w(1) -
+                  (3.4e-3 * a1) * sway * ((675.0 * d[1]) * abs(sway) + 20.0 * d[1]) - (0.2 * p_.buoyancy * a1) * cth * sphi +
+                  (k[2] * a1) * roll_rate * heave - (0.38 * k[0] * a1) * yaw_rate * surge;
     // (A.4) heave
-    xdot(kHeave) = 3.4e-3 * F(4) + 3.4e-3 * F(5) + 3.4e-3 * w(2) - 0.2 * cphi * cth -
-                   3.4e-3 * heave * (675.0 * abs(heave) + 20.0) - roll_rate * sway + 0.38 * pitch_rate * surge;
+    xdot(kHeave) = (3.4e-3 * a2) * F(4) + (3.4e-3 * a2) * F(5) + (3.4e-3 * a2) * w(2) - (0.2 * p_.buoyancy * a2) * cphi * cth -
+                   (3.4e-3 * a2) * heave * ((675.0 * d[2]) * abs(heave) + 20.0 * d[2]) - (k[1] * a2) * roll_rate * sway +
+                   (0.38 * k[0] * a2) * pitch_rate * surge;
     // (A.5) roll rate
-    xdot(kRollRate) = 0.3 * w(3) - 1.5 * roll_rate - 9.2 * cth * sphi;
+    xdot(kRollRate) = (0.3 * a3) * w(3) - (1.5 * d[3] * a3) * roll_rate - (9.2 * p_.righting * a3) * cth * sphi;
     // (A.6) pitch rate
-    xdot(kPitchRate) = 0.01 * F(5) - 0.01 * F(4) + 0.017 * w(4) - 0.53 * sth -
-                       0.017 * pitch_rate * (112.5 * abs(pitch_rate) + 20.0) + 0.94 * roll_rate * yaw_rate;
+    xdot(kPitchRate) = (0.01 * a4) * F(5) - (0.01 * a4) * F(4) + (0.017 * a4) * w(4) - (0.53 * p_.righting * a4) * sth -
+                       (0.017 * a4) * pitch_rate * ((112.5 * d[4]) * abs(pitch_rate) + 20.0 * d[4]) +
+                       pitch_coriolis * roll_rate * yaw_rate;
     // (A.7) yaw rate
-    xdot(kYawRate) = 3.4e-3 * F(1) - 3.4e-3 * F(0) + 0.012 * F(2) - 0.012 * F(3) + 0.017 * w(5) -
-                     0.017 * yaw_rate * (112.5 * abs(yaw_rate) + 20.0) - 0.94 * roll_rate * pitch_rate;
+    xdot(kYawRate) = (3.4e-3 * a5) * F(1) - (3.4e-3 * a5) * F(0) + (0.012 * a5) * F(2) - (0.012 * a5) * F(3) +
+                     (0.017 * a5) * w(5) - (0.017 * a5) * yaw_rate * ((112.5 * d[5]) * abs(yaw_rate) + 20.0 * d[5]) -
+                     yaw_coriolis * roll_rate * pitch_rate;
     // (A.8) north
     xdot(kNorth) = heave * (sphi * spsi + cphi * cpsi * sth) - sway * (cphi * spsi - cpsi * sphi * sth) +
                    surge * cpsi * cth;
@@ -99,6 +147,8 @@ class Koch2017 {
   const Info& info() const { return kInfo; }
 
  private:
+  Koch2017Perturbation p_;
+
   // Appendix A.1. The thesis prints every position as r_T1; the order below is the one of the
   // list (surge port/starboard, sway bow/stern, heave bow/stern). "Port" at y = +0.2 m is the
   // starboard side in the FRD frame; the sign follows the printed coefficients of (A.7).
