@@ -258,12 +258,55 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 template <typename Scalar, int Nz>
 Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   const int a = w.num_active;
-  w.row.head(a) = w.basis.row(j).head(a).transpose();
-  // Column-major gemvs on contiguous operands: Eigen runs them in place (no scratch buffer).
-  w.direction.head(a).noalias() = w.inverse_factor.topLeftCorner(a, a) * w.row.head(a);
-  w.step = data.inverse_hessian.col(j);
-  w.step.noalias() -= w.basis.leftCols(a) * w.row.head(a);
-  return data.inverse_hessian(j, j) - w.row.head(a).squaredNorm();
+  const Scalar* const basis = w.basis.data();
+  const Scalar* const inverse_factor = w.inverse_factor.data();
+  Scalar* const row = w.row.data();
+  Scalar* const direction = w.direction.data();
+  Scalar* const step = w.step.data();
+  Scalar row_norm = Scalar(0);
+  for (int k = 0; k < a; ++k) {
+    row[k] = basis[static_cast<std::ptrdiff_t>(k) * Nz + j];
+    row_norm += row[k] * row[k];
+  }
+  // z = T r over the leading a×a block (its strict lower triangle holds exact zeros), as axpys
+  // of equal length a, four columns per pass; every sum runs k = 0, 1, 2, … whatever the SIMD
+  // width, so scalar and vector builds agree bit for bit.
+  for (int i = 0; i < a; ++i) direction[i] = Scalar(0);
+  {
+    int k = 0;
+    for (; k + 4 <= a; k += 4) {
+      const Scalar* const t0 = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+      const Scalar* const t1 = t0 + Nz;
+      const Scalar* const t2 = t1 + Nz;
+      const Scalar* const t3 = t2 + Nz;
+      const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+      for (int i = 0; i < a; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
+    }
+    for (; k < a; ++k) {
+      const Scalar* const tk = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+      const Scalar rk = row[k];
+      for (int i = 0; i < a; ++i) direction[i] += rk * tk[i];
+    }
+  }
+  // s = M_{:,j} − P r: fixed-length (Nz) axpys, four columns per pass over s; the sums are still
+  // taken left to right, k = 0, 1, 2, …
+  const Scalar* const m_j = data.inverse_hessian.data() + static_cast<std::ptrdiff_t>(j) * Nz;
+  for (int i = 0; i < Nz; ++i) step[i] = m_j[i];
+  int k = 0;
+  for (; k + 4 <= a; k += 4) {
+    const Scalar* const p0 = basis + static_cast<std::ptrdiff_t>(k) * Nz;
+    const Scalar* const p1 = p0 + Nz;
+    const Scalar* const p2 = p1 + Nz;
+    const Scalar* const p3 = p2 + Nz;
+    const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+    for (int i = 0; i < Nz; ++i) step[i] = step[i] - r0 * p0[i] - r1 * p1[i] - r2 * p2[i] - r3 * p3[i];
+  }
+  for (; k < a; ++k) {
+    const Scalar* const pk = basis + static_cast<std::ptrdiff_t>(k) * Nz;
+    const Scalar rk = row[k];
+    for (int i = 0; i < Nz; ++i) step[i] -= rk * pk[i];
+  }
+  return data.inverse_hessian(j, j) - row_norm;
 }
 
 /// Adds bound j (after PrepareColumn) to R, T = R⁻¹ and P = M_{:,A} R⁻¹:
@@ -277,8 +320,13 @@ void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   w.inverse_factor.col(a).head(a) = w.direction.head(a) * -inverse_d;
   w.inverse_factor.row(a).head(a).setZero();
   w.inverse_factor(a, a) = inverse_d;
-  w.basis.col(a) = w.step * inverse_d;
-  w.schur_diagonal -= w.basis.col(a).cwiseAbs2();
+  Scalar* const column = w.basis.data() + static_cast<std::ptrdiff_t>(a) * Nz;
+  for (int i = 0; i < Nz; ++i) {
+    const Scalar value = w.step(i) * inverse_d;
+    column[i] = value;
+    w.schur_diagonal(i) -= value * value;
+  }
+  w.violation_floor(j) = std::numeric_limits<Scalar>::infinity();  // active: never a candidate
   w.active_index[static_cast<std::size_t>(a)] = j;
   ++w.num_active;
 }
@@ -310,6 +358,12 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
   // below) costs what an iteration costs and is counted as one, so the cap bounds the work.
   w.num_active = 0;
   w.schur_diagonal = data.inverse_hessian.diagonal();
+  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
+  const auto drop = [&](int p) {  // DropActive, and the freed variable becomes a candidate again
+    const int i = w.active_index[static_cast<std::size_t>(p)];
+    DropActive<Scalar, Nz>(p, w);
+    w.violation_floor(i) = Scalar(16) * eps * (Scalar(1) + (std::abs(lb(i)) > std::abs(ub(i)) ? std::abs(lb(i)) : std::abs(ub(i))));
+  };
   for (int i = 0; i < Nz; ++i) {
     if (side(i) == 0) continue;
     if (!budget_left()) {
@@ -349,7 +403,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
       if (worst < 0 || !budget_left()) break;
       ++iterations;
       ++info.newton_iterations;
-      DropActive<Scalar, Nz>(worst, w);
+      drop(worst);
     }
   }
   w.face_solution = w.unconstrained;
@@ -361,7 +415,6 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     w.face_solution(i) = bound_of(i);
   }
 
-  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
   int pending = -1;           // bound being added, possibly over several partial steps
   Scalar pending_weight = 0;  // its multiplier so far
   std::int8_t pending_side = 0;
@@ -369,21 +422,28 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     if (pending < 0) {
       // The free bound whose full step raises the dual objective most, violation² / Schur
       // complement (a steepest-edge choice: far fewer drops than "most violated"). Violations
-      // below the rounding floor count as satisfied.
-      // Scores v²/s are compared as v_i²·s_best > v_best²·s_i (no division in the scan).
-      Scalar best_square = Scalar(0);  // v_best²
-      Scalar best_schur = Scalar(1);   // s_best
+      // below the rounding floor count as satisfied; active bounds have an infinite floor, so
+      // the scan is one branch-free (vectorised) pass, then a max and a search for its first
+      // occurrence (a max is exact in any order: the choice does not depend on the SIMD width).
       const Scalar tiny = std::numeric_limits<Scalar>::min();
+      const Scalar* const x = w.face_solution.data();
+      Scalar* const score = w.scratch.data();
       for (int i = 0; i < Nz; ++i) {
-        const Scalar below = lb(i) - w.face_solution(i);
-        const Scalar above = w.face_solution(i) - ub(i);
+        const Scalar below = lb(i) - x[i];
+        const Scalar above = x[i] - ub(i);
         const Scalar violation = below > above ? below : above;
         const Scalar schur_i = w.schur_diagonal(i) > tiny ? w.schur_diagonal(i) : tiny;
-        const Scalar square = violation * violation;
-        if (side(i) == 0 && violation > w.violation_floor(i) && square * best_schur > best_square * schur_i) {
-          best_square = square;
-          best_schur = schur_i;
-          pending = i;
+        const Scalar gain = violation * violation / schur_i;
+        score[i] = violation > w.violation_floor(i) ? gain : Scalar(0);
+      }
+      w.residual_product_valid = false;  // scratch no longer holds M v
+      const Scalar best_score = w.scratch.maxCoeff();
+      if (best_score > Scalar(0)) {
+        for (int i = 0; i < Nz; ++i) {
+          if (score[i] == best_score) {
+            pending = i;
+            break;
+          }
         }
       }
       if (pending >= 0) {
@@ -431,7 +491,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     } else {
       const int i = w.active_index[static_cast<std::size_t>(blocking)];
       w.face_solution(i) = bound_of(i);
-      DropActive<Scalar, Nz>(blocking, w);
+      drop(blocking);
     }
   }
   // The steps move U_A by rounding errors only: put the active variables back on their bounds.
@@ -613,6 +673,11 @@ ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorR
 /// @param settings    caps and tolerance (BoxQpSettings).
 /// @param workspace   caller-owned scratch; one per concurrent solve.
 /// @param solution    output U (dim Nz); may be the same object as *warm_start.
+/// @param unconstrained_minimiser  nullptr, or the caller's value of −M f (dim Nz), e.g. a
+///                    generated controller's K z + k0, which saves Phase 1's mat-vec. It only
+///                    seeds the phases: every certificate is computed from f itself, so its
+///                    rounding can cost iterations but never accuracy. A non-finite entry makes
+///                    the solver compute −M f itself. Must not alias the workspace.
 /// @return status, iteration counts and the certified error bound. The output is finite and
 ///         within [lb, ub] for every status: on kMaxIterations it is the feasible point with the
 ///         smallest bound seen (bound in SolveInfo::optimality); on kInvalidInput it is the
@@ -625,7 +690,8 @@ template <typename Scalar, int Nz>
                                    const Eigen::Matrix<Scalar, Nz, 1>* warm_start,
                                    const BoxQpSettings<Scalar>& settings,
                                    BoxQpWorkspace<Scalar, Nz>& workspace,
-                                   Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+                                   Eigen::Matrix<Scalar, Nz, 1>& solution,
+                                   const Eigen::Matrix<Scalar, Nz, 1>* unconstrained_minimiser = nullptr) noexcept {
   using detail::ActiveSetResult;
   SolveInfo info;
   info.optimality = std::numeric_limits<double>::infinity();
@@ -646,16 +712,28 @@ template <typename Scalar, int Nz>
   // The warm start is read before `solution` is written (they may alias).
   if (warm_start != nullptr) detail::StateFromPoint<Scalar, Nz>(*warm_start, lower, upper, w.state);
 
-  // Phase 1: the unconstrained minimiser.
-  w.unconstrained.noalias() = data.inverse_hessian * linear;
-  // Negate, and test finiteness and box membership in one pass (NaN fails both comparisons).
+  // Phase 1: the unconstrained minimiser, −M f, or the caller's value of it. Test finiteness and
+  // box membership in one pass (NaN fails both comparisons).
   bool inside = true;
   bool finite = true;
-  for (int i = 0; i < Nz; ++i) {
-    const Scalar ui = -w.unconstrained(i);
-    w.unconstrained(i) = ui;
-    finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
-    inside &= (ui >= lower(i)) & (ui <= upper(i));
+  if (unconstrained_minimiser != nullptr) {
+    for (int i = 0; i < Nz; ++i) {
+      const Scalar ui = (*unconstrained_minimiser)(i);
+      w.unconstrained(i) = ui;
+      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
+      inside &= (ui >= lower(i)) & (ui <= upper(i));
+    }
+  }
+  if (unconstrained_minimiser == nullptr || !finite) {  // a non-finite caller value: recompute
+    w.unconstrained.noalias() = data.inverse_hessian * linear;
+    inside = true;
+    finite = true;
+    for (int i = 0; i < Nz; ++i) {
+      const Scalar ui = -w.unconstrained(i);
+      w.unconstrained(i) = ui;
+      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
+      inside &= (ui >= lower(i)) & (ui <= upper(i));
+    }
   }
   if (!finite) {  // only possible with corrupt data (H, M)
     detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);

@@ -324,9 +324,11 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   settings.tolerance = p.tolerance;
   settings.max_newton_iterations = p.max_newton_iterations;
   settings.max_gradient_iterations = p.max_gradient_iterations;
-  const StepInfo info = SolveBoxQp<Scalar, Nz>(data, w.linear,
-                                               w.lower, w.upper, warm,
-                                               settings, w.solver, w.solution);
+  // The fast path's K z + k0 is −M f up to rounding: the solver starts from it instead of
+  // spending a mat-vec on −M f (its certificates use f itself, so nothing depends on which).
+  const DecisionVector* unconstrained = p.unconstrained_map != nullptr ? &w.unconstrained : nullptr;
+  const StepInfo info = SolveBoxQp<Scalar, Nz>(data, w.linear, w.lower, w.upper, warm, settings, w.solver,
+                                               w.solution, unconstrained);
   if (info.status == SolveStatus::kInvalidInput) {
     detail::SafeThrust(p, w, thrust);
     return info;
