@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -39,14 +40,14 @@ namespace {
 /// The plant without or with thruster lag: its state, and the vehicle state the controller sees.
 struct DirectPlant {
   using Plant = Model;
-  static Plant Make(double) { return Model{}; }
+  static Plant Make(const RunSpec& spec) { return Model{spec.faults.plant}; }
   static Plant::State<double> Initial() { return Plant::State<double>::Zero(); }
   static State Vehicle(const Plant::State<double>& x) { return x; }
   static Thrust Delivered(const Plant::State<double>&, const Thrust& last_command) { return last_command; }
 };
 struct LaggedPlant {
   using Plant = models::LaggedThrusters<Model>;
-  static Plant Make(double lag) { return Plant(Model{}, lag); }
+  static Plant Make(const RunSpec& spec) { return Plant(Model{spec.faults.plant}, spec.thruster_lag); }
   static Plant::State<double> Initial(const Thrust& trim) {
     Plant::State<double> x = Plant::State<double>::Zero();
     x.tail<6>() = trim;  // the thrusters already deliver the trim thrust
@@ -64,11 +65,51 @@ struct Pending {
   size_t samples;
 };
 
+/// What the controller measures: the vehicle state measurement_delay ago plus noise drawn every
+/// noise_period and held in between. Without faults it returns the true state unchanged.
+class Sensor {
+ public:
+  Sensor(const Faults& faults, double plant_step)
+      : sigma_(faults.noise_sigma), delay_steps_(std::lround(faults.measurement_delay / plant_step)),
+        noise_steps_(std::max(1L, std::lround(faults.noise_period / plant_step))), rng_(faults.noise_seed),
+        noisy_(faults.noise_sigma.cwiseAbs().maxCoeff() > 0.0) {
+    if (delay_steps_ < 0 || std::abs(static_cast<double>(delay_steps_) * plant_step - faults.measurement_delay) > 1e-9) {
+      throw std::invalid_argument(fmt::format("Sensor(): measurement delay {} s is not a non-negative multiple of the plant "
+                                              "step {} s. Fix: use a multiple of the plant step",
+                                              faults.measurement_delay, plant_step));
+    }
+    history_.resize(static_cast<size_t>(delay_steps_ + 1), State::Zero());
+  }
+
+  /// Called once per plant step i with the true vehicle state; before the delay has elapsed the
+  /// sensor reports the initial state.
+  State Measure(long i, const State& truth) {
+    const size_t n = history_.size();
+    if (i == 0) std::fill(history_.begin(), history_.end(), truth);
+    history_[static_cast<size_t>(i) % n] = truth;
+    State measured = history_[static_cast<size_t>(i + 1) % n];  // the state delay_steps_ ago
+    if (!noisy_) return measured;
+    if (i % noise_steps_ == 0) {
+      for (int k = 0; k < measured.size(); ++k) noise_(k) = sigma_(k) * normal_(rng_);
+    }
+    return measured + noise_;
+  }
+
+ private:
+  State sigma_;
+  long delay_steps_, noise_steps_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool noisy_;
+  State noise_ = State::Zero();
+  std::vector<State> history_;
+};
+
 template <typename PlantKind, typename Initial>
 void Simulate(const RunSpec& spec, Controller& controller, const Initial& initial, RunMetrics& m,
               std::vector<Pending>& pending, State& final_state) {
   const Scenario& s = spec.scenario;
-  const auto plant_model = PlantKind::Make(spec.thruster_lag);
+  const auto plant_model = PlantKind::Make(spec);
   const models::Simulator<typename PlantKind::Plant> plant(plant_model, s.plant_step);
   const auto disturbance = [&s](double t) { return Model::Disturbance<double>(s.Disturbance(t)); };
   const long steps = std::lround(s.duration / s.plant_step);
@@ -86,6 +127,7 @@ void Simulate(const RunSpec& spec, Controller& controller, const Initial& initia
     if (thrust) m.max_abs_thrust_n = std::max(m.max_abs_thrust_n, thrust->cwiseAbs().maxCoeff());
   };
   const Thrust trim = MakeOpenLoop()->Compute(0, 0.0, State::Zero(), Thrust::Zero());
+  Sensor sensor(spec.faults, s.plant_step);
   for (long i = 0; i <= steps; ++i) {
     const double t = static_cast<double>(i) * s.plant_step;
     const State vehicle = PlantKind::Vehicle(x);
@@ -95,13 +137,15 @@ void Simulate(const RunSpec& spec, Controller& controller, const Initial& initia
       final_state = vehicle;
       break;
     }
-    const Thrust thrust = controller.Compute(i, t, vehicle, PlantKind::Delivered(x, history.empty() ? trim : history.back()));
+    const Thrust thrust = controller.Compute(i, t, sensor.Measure(i, vehicle), PlantKind::Delivered(x, history.empty() ? trim : history.back()));
     account(vehicle, &thrust);
     const Thrust& before = i >= steps_per_sample ? history[static_cast<size_t>(i - steps_per_sample)] : trim;
     m.max_rate_n = std::max(m.max_rate_n, (thrust - before).cwiseAbs().maxCoeff());
     history.push_back(thrust);
     if (i % spec.log_every == 0) pending.push_back({t, vehicle, thrust, s.Disturbance(t), controller.samples().size()});
-    x = plant.Step(x, thrust, disturbance, t, s.plant_step);
+    Thrust applied = thrust;
+    if (spec.faults.failed_thruster >= 0) applied(spec.faults.failed_thruster) = 0.0;  // stuck at 0 N
+    x = plant.Step(x, applied, disturbance, t, s.plant_step);
   }
 }
 
@@ -146,8 +190,10 @@ RunResult RunClosedLoop(const RunSpec& spec) {
   m.final_x_m = x(Model::kNorth);
   if (!result.samples.empty()) {
     std::vector<double> times;
+    double cpu_max = 0.0;
     for (const SampleRecord& r : result.samples) {
       times.push_back(r.solve_us);
+      cpu_max = std::max(cpu_max, r.solve_cpu_us);
       m.invalid_samples += r.status == static_cast<int>(runtime::SolveStatus::kInvalidInput);
       m.capped_samples += r.status == static_cast<int>(runtime::SolveStatus::kMaxIterations);
       m.max_newton_iterations = std::max(m.max_newton_iterations, r.newton_iterations);
@@ -156,6 +202,7 @@ RunResult RunClosedLoop(const RunSpec& spec) {
     std::sort(times.begin(), times.end());
     m.solve_us_median = times[times.size() / 2];
     m.solve_us_max = times.back();
+    m.solve_cpu_us_max = cpu_max;
   }
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include <Eigen/QR>
 
@@ -15,6 +16,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180.0;
+
+/// CPU time of the calling thread [µs] (POSIX): a step's cost without the time it was preempted.
+double ThreadCpuMicroseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
 
 Thrust TrimThrust() {
   const auto& p = generated::koch2017::problem();
@@ -145,12 +153,14 @@ class Mpc final : public Controller {
       }
       StateVector reference = StateVector::Zero();
       if constexpr (StateVector::RowsAtCompileTime > 12) reference.template tail<6>() = TrimThrust();
+      const double cpu_start = ThreadCpuMicroseconds();
       const auto start = std::chrono::steady_clock::now();
       const auto info = Api::Step(x, reference, preview, *workspace_, held_);
       const auto stop = std::chrono::steady_clock::now();
+      const double cpu_stop = ThreadCpuMicroseconds();
       samples_.push_back({static_cast<double>(k) * Api::kSampleTime, static_cast<int>(info.status), info.newton_iterations,
                           info.gradient_iterations, info.optimality,
-                          std::chrono::duration<double, std::micro>(stop - start).count()});
+                          std::chrono::duration<double, std::micro>(stop - start).count(), cpu_stop - cpu_start});
     }
     return held_;
   }

@@ -28,6 +28,7 @@ struct SampleRecord {
   int gradient_iterations = 0;
   double optimality = 0.0;     ///< certified bound on |U − U*| [N]
   double solve_us = 0.0;       ///< wall time of the controller step [µs]
+  double solve_cpu_us = 0.0;   ///< CPU time of this thread in the step [µs] (immune to preemption)
 };
 
 class Controller {

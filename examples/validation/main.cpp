@@ -6,19 +6,72 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "arm_scenario.hpp"
+#include "campaign.hpp"
 #include "closed_loop.hpp"
 #include "report.hpp"
 
 namespace {
 
 using namespace holdfast::validation;
+
+void WriteCampaignOutputs(const std::string& out, const std::vector<CampaignRow>& rows) {
+  WriteCampaignCsv(out + "/runs.csv", rows);
+  WriteCampaignSummaryCsv(out + "/summary.csv", rows);
+  const std::string table = CampaignTable(rows);
+  std::ofstream(out + "/summary.md") << table;
+  fmt::print("\n{}\nruns: {}/runs.csv\nsummary: {}/summary.csv, {}/summary.md\n", table, out, out, out);
+}
+
+/// --campaign FILE [--shard i/n] [--jobs J]: runs (a slice of) a robustness campaign.
+int RunCampaignCommand(const std::string& file, const std::string& shard_text, int jobs, std::string out) {
+  const Campaign campaign = ParseCampaignFile(file);
+  const Shard shard = ParseShard(shard_text);
+  if (out.empty()) out = "out/campaign/" + campaign.name;
+  std::filesystem::create_directories(out);
+  fmt::print("campaign {} ({}): {} cases x {} scenarios x {} controllers x {} runs = {} runs; shard {}/{}; {} threads\n",
+             campaign.name, campaign.digest, campaign.cases.size(), campaign.scenarios.size(), campaign.controllers.size(),
+             campaign.runs, campaign.TotalRuns(), shard.index, shard.count, jobs);
+  const auto rows = RunCampaign(campaign, shard, jobs, [](const CampaignRow& r, long done, long of) {
+    fmt::print("[{:4}/{}] run {:4} {:<18} {:<6} {:<16} seed {:<3} {} peak {:.3g} m {:.3g} deg{}\n", done, of, r.run_index,
+               r.case_name, r.scenario, r.controller, r.seed_index, r.success ? "ok  " : "FAIL", r.peak_position_m,
+               r.peak_angle_deg, r.failed_thruster >= 0 ? fmt::format(" (F{} failed)", r.failed_thruster + 1) : "");
+    std::fflush(stdout);
+  });
+  if (shard.count == 1) {
+    WriteCampaignOutputs(out, MergeCampaignRows(rows));
+  } else {
+    const std::string path = fmt::format("{}/runs-{}-of-{}.csv", out, shard.index, shard.count);
+    WriteCampaignCsv(path, rows);
+    fmt::print("shard {}/{}: {} runs -> {}\nmerge all shards with: holdfast-validate --merge {}/runs-*-of-{}.csv --out {}\n",
+               shard.index, shard.count, rows.size(), path, out, shard.count, out);
+  }
+  return 0;
+}
+
+/// --merge CSV… --out DIR: combines the shards' CSVs of one campaign and writes its table.
+int MergeCommand(const std::vector<std::string>& files, const std::string& out) {
+  std::vector<CampaignRow> rows;
+  for (const std::string& f : files) {
+    auto part = ReadCampaignCsv(f);
+    rows.insert(rows.end(), part.begin(), part.end());
+  }
+  const auto merged = MergeCampaignRows(std::move(rows));
+  std::filesystem::create_directories(out);
+  fmt::print("merged {} files: {} runs of campaign {} ({})\n", files.size(), merged.size(), merged.front().campaign,
+             merged.front().digest);
+  WriteCampaignOutputs(out, merged);
+  return 0;
+}
 
 int Run(int argc, char** argv) {
   CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 and bluerov2_heavy controllers "
@@ -44,10 +97,26 @@ int Run(int argc, char** argv) {
   app.add_option("--rate-limit", rate_limit, "rate limit of the extension runs [N per 0.2 s]")->capture_default_str();
   app.add_option("--thruster-lag", thruster_lag, "thruster time constant of the extension runs [s]")->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::string campaign_file, shard = "0/1";
+  std::vector<std::string> merge_files;
+  int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  auto* campaign_option = app.add_option("--campaign", campaign_file,
+                                         "run a robustness campaign file instead (docs/reliability.md; e.g. "
+                                         "examples/validation/campaigns/default.toml); --out defaults to out/campaign/<name>")
+                              ->check(CLI::ExistingFile);
+  app.add_option("--shard", shard, "with --campaign: run the runs whose index is i modulo n")->capture_default_str()->needs(campaign_option);
+  app.add_option("--jobs", jobs, "with --campaign: threads (default: the cores)")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--merge", merge_files, "combine campaign shard CSVs (runs-*-of-n.csv) into --out")->check(CLI::ExistingFile)
+      ->excludes(campaign_option);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (!campaign_file.empty()) return RunCampaignCommand(campaign_file, shard, jobs, app.count("--out") > 0 ? out : "");
+  if (!merge_files.empty()) {
+    if (app.count("--out") == 0) throw std::invalid_argument("--merge: no --out folder. Fix: add --out <folder> for the merged runs and table");
+    return MergeCommand(merge_files, out);
   }
 
   const auto add_runs = [&](const Scenario& scenario, const std::vector<double>& percentages, std::vector<RunSpec>& to) {
