@@ -1,5 +1,5 @@
 // Running the robustness campaign: the runs' draws, the closed loop with its faults, the score,
-// and the threads (docs/reliability.md §4).
+// and the threads (docs/reliability.md §3).
 #include "campaign.hpp"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The closed-loop robustness campaign (docs/reliability.md §4): a campaign file names cases
+/// The closed-loop robustness campaign (docs/reliability.md §3): a campaign file names cases
 /// (plant perturbation, sensor noise, a failed thruster, a measurement delay, or a mix), the
 /// scenarios and the controllers; every case runs N seeded times per scenario and controller.
 ///

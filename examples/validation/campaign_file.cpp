@@ -1,4 +1,4 @@
-// Reading a campaign file (docs/reliability.md §4): strict TOML, every error names the file, the
+// Reading a campaign file (docs/reliability.md §3): strict TOML, every error names the file, the
 // field, the bad value and the fix.
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Campaign outputs: the per-run CSV (written by every shard, read back by the merge), the merge
-// checks, and the per-case table (docs/reliability.md §4).
+// checks, and the per-case table (docs/reliability.md §3).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>

@@ -68,13 +68,20 @@ void Campaign(std::uint32_t seed, long cases) {
   CHECK(failures == 0);
 }
 
-// 10⁶ cases in total (docs/reliability.md: the command for a longer run).
-TEST_CASE("fuzz: the koch2017 step keeps its contract on 600000 seeded random cases") {
-  Campaign<Koch2017>(2017u, 600000);
+// 10⁶ cases in total (docs/reliability.md: the command for a longer run). The sanitizer build
+// (scripts/test, stage 1) runs a tenth of them: instrumented code is about 10× slower there, and
+// the full count runs uninstrumented in stage 2.
+#ifndef HOLDFAST_FUZZ_CASES_PERCENT
+#define HOLDFAST_FUZZ_CASES_PERCENT 100
+#endif
+constexpr long Scaled(long cases) { return cases * HOLDFAST_FUZZ_CASES_PERCENT / 100; }
+
+TEST_CASE("fuzz: the koch2017 step keeps its contract on 600000 seeded random cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  Campaign<Koch2017>(2017u, Scaled(600000));
 }
 
-TEST_CASE("fuzz: the offset-free thruster-aware step keeps its contract on 400000 seeded random cases") {
-  Campaign<Koch2017OffsetFreeLagged>(5u, 400000);
+TEST_CASE("fuzz: the offset-free thruster-aware step keeps its contract on 400000 seeded random cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  Campaign<Koch2017OffsetFreeLagged>(5u, Scaled(400000));
 }
 
 }  // namespace

@@ -100,12 +100,12 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 namespace holdfast::runtime {
 namespace {
 
-TEST_CASE("allocation counter: sees operator new and malloc") {
+TEST_CASE("allocation counter: sees operator new and malloc (malloc not under ASan)") {
   const long before = g_allocations.load();
   auto p = std::make_unique<int>(1);
   CHECK(g_allocations.load() == before + 1 + HOLDFAST_COUNTS_MALLOC);  // new → malloc
   void* raw = std::malloc(16);
-  CHECK(g_allocations.load() >= before + 2);
+  CHECK(g_allocations.load() == before + 1 + 2 * HOLDFAST_COUNTS_MALLOC);
   std::free(raw);
 }
 
