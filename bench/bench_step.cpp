@@ -200,7 +200,10 @@ int main(int argc, char** argv) {
       converged += r.converged;
       ++counted;
     }
-    const double median = times[times.size() / 2], worst = times.back();
+    // The median of an even count is the mean of the two middle values (as in holdfast-bench).
+    const size_t n = times.size();
+    const double median = n % 2 == 1 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+    const double worst = times.back();
     std::printf("%-28s %5zu %10.3f %10.3f %8.1f %8.1f %12.2g %6d/%-3zu %12.2g\n", key.c_str(), times.size(), median * 1e6,
                 worst * 1e6, median / reporter.matvec_seconds_, worst / reporter.matvec_seconds_, error, converged,
                 static_cast<size_t>(counted), worst / 0.2);

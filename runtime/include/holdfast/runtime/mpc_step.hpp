@@ -299,12 +299,21 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       return info;
     }
   }
-  w.linear.noalias() = StateMap(p.state_map) * deviation;
-  w.linear.noalias() += StateMap(p.reference_map) * (x_reference - x_p);
-  if constexpr (Np > 0) {
-    using PreviewMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Np * N, kRowMajor>>;
-    using PreviewVector = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>;
-    w.linear.noalias() += PreviewMap(p.preview_map) * PreviewVector(preview.data());
+  {
+    // f row by row: one pass over the three row-major maps (fixed-size dot products), instead of
+    // three general row-major gemvs (measured ≈ 2× slower on these shapes).
+    using StateRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nx>>;
+    const typename Problem::StateVector reference_deviation = x_reference - x_p;
+    for (int i = 0; i < Nz; ++i) {
+      Scalar value = StateRow(p.state_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(deviation.transpose());
+      value += StateRow(p.reference_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(reference_deviation.transpose());
+      if constexpr (Np > 0) {
+        using PreviewRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>;
+        value += PreviewRow(p.preview_map + static_cast<std::ptrdiff_t>(i) * Np * N)
+                     .dot(Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>(preview.data()));
+      }
+      w.linear(i) = value;
+    }
   }
   w.linear += DecisionMap(p.constant_term);
   if constexpr (Nd > 0) {
