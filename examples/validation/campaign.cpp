@@ -122,6 +122,8 @@ CampaignRow RunCampaignRun(const Campaign& campaign, long index) {
   row.invalid_samples = m.invalid_samples;
   row.capped_samples = m.capped_samples;
   row.solve_us_max = m.solve_cpu_us_max.value_or(0.0);
+  row.max_newton_iterations = m.max_newton_iterations;
+  row.max_gradient_iterations = m.max_gradient_iterations;
   // A run whose state stopped being finite is a failure whatever its peaks say.
   row.success = std::isfinite(row.peak_position_m) && std::isfinite(row.peak_angle_deg) && std::isfinite(row.final_pose_error) &&
                 row.peak_position_m <= campaign.success.max_position_m && row.peak_angle_deg <= campaign.success.max_angle_deg &&

@@ -92,6 +92,7 @@ struct CampaignRow {
   double max_abs_thrust_n = 0.0, final_pose_error = 0.0;
   int invalid_samples = 0, capped_samples = 0;
   double solve_us_max = 0.0;  ///< largest thread CPU time of one controller step [µs]; 0 for PILIM (no solver)
+  int max_newton_iterations = 0, max_gradient_iterations = 0;  ///< of the run's worst steps
 };
 
 /// Simulates run `index` and scores it against the campaign's success bounds.

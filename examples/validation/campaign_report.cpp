@@ -21,7 +21,7 @@ constexpr const char* kHeader =
     "noise,mass,added_mass_u,added_mass_v,added_mass_w,added_mass_p,added_mass_q,added_mass_r,damping_u,damping_v,"
     "damping_w,damping_p,damping_q,damping_r,buoyancy,righting,success,peak_position_m,peak_angle_deg,peak_x_m,peak_y_m,"
     "peak_z_m,peak_phi_deg,peak_theta_deg,peak_psi_deg,max_abs_thrust_n,final_pose_error,invalid_samples,capped_samples,"
-    "step_cpu_us_max";
+    "step_cpu_us_max,max_active_set_iterations,max_gradient_iterations";
 
 /// Writes beside `path` and renames, so a killed shard leaves either its whole CSV or none.
 void WriteTextAtomically(const std::string& path, const std::string& text) {
@@ -53,6 +53,7 @@ std::string Line(const CampaignRow& r) {
   line += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.buoyancy, r.righting, r.success ? 1 : 0,
                       r.peak_position_m, r.peak_angle_deg, r.peak_x_m, r.peak_y_m, r.peak_z_m, r.peak_phi_deg, r.peak_theta_deg,
                       r.peak_psi_deg, r.max_abs_thrust_n, r.final_pose_error, r.invalid_samples, r.capped_samples, r.solve_us_max);
+  line += fmt::format(",{},{}", r.max_newton_iterations, r.max_gradient_iterations);
   return line;
 }
 
@@ -107,6 +108,7 @@ class FieldReader {
 struct Group {
   long runs = 0, successes = 0, invalid = 0, capped = 0;
   double peak_position = 0.0, peak_angle = 0.0, solve_us = 0.0;
+  int newton = 0, gradient = 0;
   bool finite = true;
 };
 
@@ -135,6 +137,8 @@ std::vector<std::pair<GroupKey, Group>> Groups(const std::vector<CampaignRow>& r
     g.peak_position = std::max(g.peak_position, r->peak_position_m);
     g.peak_angle = std::max(g.peak_angle, r->peak_angle_deg);
     g.solve_us = std::max(g.solve_us, r->solve_us_max);
+    g.newton = std::max(g.newton, r->max_newton_iterations);
+    g.gradient = std::max(g.gradient, r->max_gradient_iterations);
   }
   return groups;
 }
@@ -200,6 +204,8 @@ std::vector<CampaignRow> ReadCampaignCsv(const std::string& path) {
     r.invalid_samples = static_cast<int>(f.Integer(i++));
     r.capped_samples = static_cast<int>(f.Integer(i++));
     r.solve_us_max = f.Number(i++);
+    r.max_newton_iterations = static_cast<int>(f.Integer(i++));
+    r.max_gradient_iterations = static_cast<int>(f.Integer(i++));
     rows.push_back(r);
   }
   return rows;
@@ -253,13 +259,15 @@ std::vector<CampaignRow> MergeCampaignRows(std::vector<CampaignRow> rows) {
 
 std::string CampaignTable(const std::vector<CampaignRow>& rows) {
   std::string out = fmt::format("| case | scenario | controller | runs | success | worst peak position [m] | worst peak angle [deg] | "
-                                "invalid samples | capped samples | worst step CPU [us] |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+                                "invalid samples | capped samples | most iterations (active set / gradient) | worst step CPU [us] |\n"
+                                "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [key, g] : Groups(rows)) {
     const auto& [case_name, scenario, controller] = key;
-    out += fmt::format("| {} | {} | {} | {} | {}/{} ({:.0f} %) | {} | {} | {} | {} | {} |\n", case_name, scenario, controller, g.runs,
+    out += fmt::format("| {} | {} | {} | {} | {}/{} ({:.0f} %) | {} | {} | {} | {} | {} | {} |\n", case_name, scenario, controller, g.runs,
                        g.successes, g.runs, 100.0 * static_cast<double>(g.successes) / static_cast<double>(g.runs),
                        g.finite ? fmt::format("{:.4g}", g.peak_position) : "diverged",
                        g.finite ? fmt::format("{:.4g}", g.peak_angle) : "diverged", g.invalid, g.capped,
+                       controller == "pilim" ? std::string("–") : fmt::format("{} / {}", g.newton, g.gradient),
                        controller == "pilim" ? std::string("–") : fmt::format("{:.1f}", g.solve_us));
   }
   return out;
@@ -268,12 +276,12 @@ std::string CampaignTable(const std::vector<CampaignRow>& rows) {
 void WriteCampaignSummaryCsv(const std::string& path, const std::vector<CampaignRow>& rows) {
   std::string text =
       "case,scenario,controller,runs,successes,success_rate,worst_peak_position_m,worst_peak_angle_deg,invalid_samples,"
-      "capped_samples,worst_step_cpu_us\n";
+      "capped_samples,max_active_set_iterations,max_gradient_iterations,worst_step_cpu_us\n";
   for (const auto& [key, g] : Groups(rows)) {
     const auto& [case_name, scenario, controller] = key;
-    text += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", case_name, scenario, controller, g.runs, g.successes,
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", case_name, scenario, controller, g.runs, g.successes,
                         static_cast<double>(g.successes) / static_cast<double>(g.runs), g.peak_position, g.peak_angle, g.invalid,
-                        g.capped, g.solve_us);
+                        g.capped, g.newton, g.gradient, g.solve_us);
   }
   WriteTextAtomically(path, text);
 }
