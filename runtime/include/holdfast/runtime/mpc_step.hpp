@@ -208,7 +208,6 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
   constexpr int Nz = Problem::kNumDecisionVariables;
   constexpr int kRowMajor = Eigen::RowMajor;
-  using StateMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nx, Nx == 1 ? Eigen::ColMajor : kRowMajor>>;
   using StateVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, 1>>;
   using DecisionMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>>;
   using DecisionVector = typename Problem::DecisionVector;
