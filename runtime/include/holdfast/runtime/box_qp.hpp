@@ -233,7 +233,9 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   const int a = w.num_active;
   CholeskyDeleteInPlace(w.factor, a, k, [&](int p, Scalar c, Scalar s) {
     RotateColumns(w.basis, Nz, p, c, s);
-    RotateColumns(w.inverse_factor, a, p, c, s);
+    // Columns p, p+1 of T are zero below row p+1 at this point (T upper triangular, earlier
+    // rotations only mixed neighbouring columns): rotating the zeros would change nothing.
+    RotateColumns(w.inverse_factor, p + 2, p, c, s);
   });
   // The rotations keep the row norms of P; the dropped direction is now its last column.
   w.schur_diagonal += w.basis.col(a - 1).cwiseAbs2();
@@ -280,12 +282,14 @@ Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Sc
       const Scalar* const t2 = t1 + Nz;
       const Scalar* const t3 = t2 + Nz;
       const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
-      for (int i = 0; i < a; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
+      // Rows ≥ k + 4 of these columns are exact zeros (T is upper triangular): skipping them
+      // changes no bit of the result and halves the work.
+      for (int i = 0; i < k + 4; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
     }
     for (; k < a; ++k) {
       const Scalar* const tk = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
       const Scalar rk = row[k];
-      for (int i = 0; i < a; ++i) direction[i] += rk * tk[i];
+      for (int i = 0; i <= k; ++i) direction[i] += rk * tk[i];
     }
   }
   // s = M_{:,j} − P r: fixed-length (Nz) axpys, four columns per pass over s; the sums are still
