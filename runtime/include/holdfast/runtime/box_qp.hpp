@@ -255,7 +255,7 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 
 /// For a candidate bound j: r = R⁻ᵀ M_{A,j} = P_{j,:}ᵀ into workspace.row (free, since
 /// P = M_{:,A} R⁻¹), z = M_AA⁻¹ M_{A,j} = T r into workspace.direction, and the step
-/// s = M_{:,j} − P r = M_{:,j} − M_{:,A} z into workspace.step: two gemvs, a² + a·Nz flops, no
+/// s = M_{:,j} − P r = M_{:,j} − M_{:,A} z into workspace.step: two gemvs, ≈ a²/2 + a·Nz flops, no
 /// triangular solve. Returns the Schur complement M_jj − ‖r‖² (= s_j).
 template <typename Scalar, int Nz>
 Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
@@ -342,7 +342,7 @@ void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 /// reaches zero on the way; the dual objective increases, so a set never repeats (in exact
 /// arithmetic). Starts from workspace.state (empty = from U_unc, else a warm start whose
 /// dual-infeasible bounds are dropped first). Cost per iteration: two gemvs (T r and P r),
-/// a² + a·Nz multiply-adds, plus O(a·Nz) for a drop; never a refactorisation.
+/// ≈ a²/2 + a·Nz multiply-adds (T is triangular), plus O(a·Nz) for a drop; never a refactorisation.
 template <typename Scalar, int Nz>
 ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
                                  const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
