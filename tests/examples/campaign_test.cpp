@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 
 #include "campaign.hpp"
 
@@ -122,7 +123,7 @@ TEST_CASE("Campaign shards: two shards on one thread each merge into the unshard
   const auto b = RunCampaign(c, Shard{1, 2}, 1, nullptr);
   CHECK(a.size() == 4);
   CHECK(b.size() == 4);
-  const auto dir = std::filesystem::temp_directory_path() / "holdfast_campaign_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("holdfast_campaign_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   WriteCampaignCsv((dir / "runs-0-of-2.csv").string(), a);
   WriteCampaignCsv((dir / "runs-1-of-2.csv").string(), b);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "holdfast/gen/emit.hpp"
 #include "holdfast/gen/generate.hpp"
@@ -41,7 +42,8 @@ std::string Replace(std::string text, const std::string& from, const std::string
 
 // Runs the whole pipeline into a fresh folder, as holdfast-generate does; returns the error.
 std::string GenerateError(const std::string& spec_text) {
-  const auto out = std::filesystem::temp_directory_path() / "holdfast_spec_errors_out";
+  // One folder per test process: ctest runs the cases of this file in parallel.
+  const auto out = std::filesystem::temp_directory_path() / ("holdfast_spec_errors_out_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
   std::string message;
   try {

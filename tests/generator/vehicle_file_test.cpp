@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -56,7 +57,8 @@ std::string HorizontalOnly() {
 }
 
 std::string WriteTemporary(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
+  // Per test process: ctest runs the cases of this file in parallel.
+  const auto path = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
 }
