@@ -60,17 +60,20 @@ CampaignRun MakeCampaignRun(const Campaign& campaign, long index) {
   std::mt19937_64 rng(run.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double s = k.parameter_spread;
-  const double mass = 1.0 + s * unit(rng);
-  std::array<double, 6> added{};
-  for (double& a : added) a = 1.0 + s * unit(rng);
+  run.mass = 1.0 + s * unit(rng);
+  for (double& a : run.added_mass) a = 1.0 + s * unit(rng);
   Faults& f = spec.faults;
-  f.plant.inertia = models::Koch2017Perturbation::InertiaFactors(mass, added);
+  f.plant.inertia = models::Koch2017Perturbation::InertiaFactors(run.mass, run.added_mass);
   for (double& d : f.plant.damping) d = 1.0 + s * unit(rng);
   f.plant.buoyancy = 1.0 + s * unit(rng);
   f.plant.righting = 1.0 + s * unit(rng);
   const int drawn_thruster = std::uniform_int_distribution<int>(0, 5)(rng);
   f.noise_seed = rng();
-  if (s == 0.0) f.plant = models::Koch2017Perturbation{};  // exactly the appendix
+  if (s == 0.0) {  // exactly the appendix
+    f.plant = models::Koch2017Perturbation{};
+    run.mass = 1.0;
+    run.added_mass.fill(1.0);
+  }
   if (k.fail_thruster) f.failed_thruster = k.failed_thruster >= 0 ? k.failed_thruster : drawn_thruster;
   f.measurement_delay = k.measurement_delay;
   f.noise_sigma = k.noise_sigma;
@@ -96,19 +99,11 @@ CampaignRow RunCampaignRun(const Campaign& campaign, long index) {
   row.failed_thruster = f.failed_thruster;
   row.measurement_delay = f.measurement_delay;
   row.noise = f.noise_sigma.cwiseAbs().maxCoeff() > 0.0;
-  // Report the drawn factors themselves (the inertia factors mix mass and added mass).
-  std::mt19937_64 rng(run.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double s = campaign.cases[static_cast<size_t>(run.case_index)].parameter_spread;
-  row.mass = 1.0 + s * unit(rng);
-  for (double& a : row.added_mass) a = 1.0 + s * unit(rng);
+  row.mass = run.mass;
+  row.added_mass = run.added_mass;
   row.damping = f.plant.damping;
   row.buoyancy = f.plant.buoyancy;
   row.righting = f.plant.righting;
-  if (s == 0.0) {
-    row.mass = 1.0;
-    row.added_mass.fill(1.0);
-  }
   row.peak_x_m = m.peak_abs_x_m;
   row.peak_y_m = m.peak_abs_y_m;
   row.peak_z_m = m.peak_abs_z_m;

@@ -70,6 +70,8 @@ struct CampaignRun {
   long index = 0;
   int case_index = 0, scenario_index = 0, controller_index = 0, seed_index = 0;
   std::uint64_t seed = 0;  ///< of the case/scenario/seed index (shared by the controllers)
+  double mass = 1.0;       ///< the drawn rigid-body mass factor (spec.faults.plant holds the combined inertias)
+  std::array<double, 6> added_mass{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  ///< the drawn added-mass factors
   RunSpec spec;            ///< with the drawn faults
 };
 CampaignRun MakeCampaignRun(const Campaign& campaign, long index);
@@ -113,5 +115,7 @@ std::vector<CampaignRow> MergeCampaignRows(std::vector<CampaignRow> rows);
 /// Per case, scenario and controller: runs, success rate, worst peaks, worst solve time.
 std::string CampaignTable(const std::vector<CampaignRow>& rows);
 void WriteCampaignSummaryCsv(const std::string& path, const std::vector<CampaignRow>& rows);
+/// CampaignTable(rows) into a file, atomically like the CSVs.
+void WriteCampaignTable(const std::string& path, const std::vector<CampaignRow>& rows);
 
 }  // namespace holdfast::validation

@@ -286,4 +286,8 @@ void WriteCampaignSummaryCsv(const std::string& path, const std::vector<Campaign
   WriteTextAtomically(path, text);
 }
 
+void WriteCampaignTable(const std::string& path, const std::vector<CampaignRow>& rows) {
+  WriteTextAtomically(path, CampaignTable(rows));
+}
+
 }  // namespace holdfast::validation

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -27,9 +26,8 @@ using namespace holdfast::validation;
 void WriteCampaignOutputs(const std::string& out, const std::vector<CampaignRow>& rows) {
   WriteCampaignCsv(out + "/runs.csv", rows);
   WriteCampaignSummaryCsv(out + "/summary.csv", rows);
-  const std::string table = CampaignTable(rows);
-  std::ofstream(out + "/summary.md") << table;
-  fmt::print("\n{}\nruns: {}/runs.csv\nsummary: {}/summary.csv, {}/summary.md\n", table, out, out, out);
+  WriteCampaignTable(out + "/summary.md", rows);
+  fmt::print("\n{}\nruns: {}/runs.csv\nsummary: {}/summary.csv, {}/summary.md\n", CampaignTable(rows), out, out, out);
 }
 
 /// --campaign FILE [--shard i/n] [--jobs J]: runs (a slice of) a robustness campaign.
