@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "holdfast/gen/generate.hpp"
 #include "holdfast/gen/spec.hpp"
@@ -70,6 +71,39 @@ TEST_CASE("koch2017: stepping the generated controller on the shared instances r
     CHECK((thrust - (g.trim.input + instance.solution.head(6))).cwiseAbs().maxCoeff() < 1e-6);
     CHECK((workspace.solution - instance.solution).cwiseAbs().maxCoeff() < 1e-6);
   }
+}
+
+// The constrained step solves the QP given by its minimiser K z + k0 and adds √(L/μ) times the
+// minimiser's a-priori error to the bound (mpc_step.hpp); it forms f only when that term would
+// exceed half the tolerance. Which path ran shows in Workspace::linear: only the second writes it.
+TEST_CASE("koch2017: the constrained step forms f only when the minimiser's error bound is too large") {
+  const auto& g = InMemory();
+  const std::string file = HOLDFAST_TEST_DATA_DIR "/qp/stress_t01.80.txt";
+  const testing::QpInstance instance = testing::ReadQpInstance(file);
+  const Eigen::MatrixXd preview = testing::ScenarioPreview(testing::ScenarioOf(file), 6, 10, 0.2);
+  const Eigen::VectorXd dx = testing::RecoverStateDeviation(g.qp.state_map, g.qp.preview_map, g.qp.constant_term,
+                                                            instance.linear, preview, nullptr);
+  const ctl::PreviewMatrix p = preview;
+  ctl::InputVector thrust;
+  ctl::Workspace workspace;
+
+  ctl::Reset(workspace);
+  workspace.linear.setConstant(std::nan(""));
+  const auto near = ctl::Step(ctl::StateVector(dx), ctl::StateVector::Zero(), p, workspace, thrust);
+  CHECK(near.status == runtime::SolveStatus::kConverged);
+  CHECK(near.optimality <= 1e-6);
+  CHECK(near.optimality > 0.0);  // includes the minimiser's error term
+  CHECK(workspace.linear.array().isNaN().all());  // f never formed
+  CHECK((workspace.solution - instance.solution).cwiseAbs().maxCoeff() < 1e-6);
+
+  // 40× the pose error: the a-priori error of K z grows with |z| past half the tolerance.
+  ctl::Reset(workspace);
+  workspace.linear.setConstant(std::nan(""));
+  const auto far = ctl::Step(ctl::StateVector(40.0 * dx), ctl::StateVector::Zero(), p, workspace, thrust);
+  CHECK(far.status == runtime::SolveStatus::kConverged);
+  CHECK(far.optimality <= 1e-6);
+  CHECK(workspace.linear.allFinite());  // f formed, the QP solved from it
+  CHECK(((thrust.array() >= g.input_lower.array()) && (thrust.array() <= g.input_upper.array())).all());
 }
 
 TEST_CASE("koch2017: non-finite or huge inputs give the invalid-input status and the trim thrust") {

@@ -14,7 +14,10 @@ SolveInfo InstantiateSolver(const Scalar* hessian, const Scalar* inverse_hessian
                             Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
   const auto data = MakeBoxQpData<Scalar, Nz>(hessian, inverse_hessian, Scalar(1e-3), Scalar(1));
   const BoxQpSettings<Scalar> settings;
-  return SolveBoxQp<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+  const SolveInfo explicit_f = SolveBoxQp<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+  const SolveInfo from_minimiser =
+      SolveBoxQpFromMinimiser<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+  return explicit_f.newton_iterations > from_minimiser.newton_iterations ? explicit_f : from_minimiser;
 }
 
 template SolveInfo InstantiateSolver<double, 60>(const double*, const double*,

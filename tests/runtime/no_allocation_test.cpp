@@ -122,17 +122,24 @@ void CheckNoAllocation(const qp_data::QpInstance& qp, const qp_data::QpOffline& 
   const Vector f = qp.linear.cast<Scalar>(), lb = qp.lower.cast<Scalar>(), ub = qp.upper.cast<Scalar>();
   Vector warm = qp.solution.cast<Scalar>();
   warm.head(54) = warm.tail(54).eval();
+  const Vector minimiser = -(*m * f);
   Vector u;
   const long before = g_allocations.load();
   const SolveInfo cold = SolveBoxQp<Scalar, 60>(data, f, lb, ub, nullptr, settings, *workspace, u);
   const SolveInfo shifted = SolveBoxQp<Scalar, 60>(data, f, lb, ub, &warm, settings, *workspace, u);
+  const SolveInfo from_minimiser =
+      SolveBoxQpFromMinimiser<Scalar, 60>(data, minimiser, lb, ub, nullptr, settings, *workspace, u);
+  const SolveInfo from_minimiser_shifted =
+      SolveBoxQpFromMinimiser<Scalar, 60>(data, minimiser, lb, ub, &warm, settings, *workspace, u);
   const long after = g_allocations.load();
   CHECK(after == before);
   CHECK(cold.status != SolveStatus::kInvalidInput);
   CHECK(shifted.status != SolveStatus::kInvalidInput);
+  CHECK(from_minimiser.status != SolveStatus::kInvalidInput);
+  CHECK(from_minimiser_shifted.status != SolveStatus::kInvalidInput);
 }
 
-TEST_CASE("SolveBoxQp: no heap allocation in any phase, double and float") {
+TEST_CASE("SolveBoxQp, SolveBoxQpFromMinimiser: no heap allocation in any phase, double and float") {
   const auto all = qp_data::LoadAllQpInstances(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp");
   REQUIRE(all.size() == 50);
   const auto off = qp_data::ComputeOffline(all.front().hessian);

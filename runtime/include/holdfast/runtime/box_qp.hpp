@@ -99,7 +99,7 @@ struct BoxQpSettings {
   Scalar input_limit = Scalar(1e10);
 };
 
-/// Caller-owned scratch memory, (3·Nz² + 19·Nz)·sizeof(Scalar) + 5·Nz bytes: 95 KB for Nz = 60 in
+/// Caller-owned scratch memory, (3·Nz² + 21·Nz)·sizeof(Scalar) + 5·Nz bytes: 96 KB for Nz = 60 in
 /// double, 48 KB in float (static memory on a microcontroller). One per concurrent solver;
 /// nothing in it needs initialising and nothing persists between solves.
 template <typename Scalar, int Nz>
@@ -108,6 +108,7 @@ struct BoxQpWorkspace {
   using Vector = Eigen::Matrix<Scalar, Nz, 1>;
 
   Vector unconstrained;      // −M f
+  Vector linear;             // f = −H·U_unc, formed for Phase 3 when the QP is given by U_unc
   Vector face_solution;      // equality-QP solution on the current face
   Vector face_gradient;      // its gradient (multipliers on the active set)
   Vector residual;           // projected gradient v
@@ -121,6 +122,7 @@ struct BoxQpWorkspace {
   Vector hess_extrapolated;  // H y_k
   Vector gradient;           // H y_k + f, then H x_k + f
   Vector multipliers;        // w_A = g_A, in active-set order
+  Vector active_sign;        // per active position: +1 at lb, −1 at ub, 0 for a fixed variable
   Vector row;                // R⁻ᵀ M_{A,j}
   Vector direction;          // M_AA⁻¹ M_{A,j}
   Vector step;               // M_{:,j} − M_{:,A} M_AA⁻¹ M_{A,j}
@@ -192,14 +194,35 @@ Scalar BoundFromGradient(const BoxQpData<Scalar, Nz>& data, const Eigen::Matrix<
   return tight < cheap ? tight : cheap;
 }
 
+/// The QP's linear term: f itself (SolveBoxQp), or, when `value` is nullptr, the f defined by the
+/// unconstrained minimiser in workspace.unconstrained, f = −H·U_unc exactly
+/// (SolveBoxQpFromMinimiser); then the gradient is H(U − U_unc) and f is never formed.
+template <typename Scalar, int Nz>
+struct LinearTerm {
+  const VectorRef<Scalar, Nz>* value = nullptr;
+};
+
+/// g = HU + f into `g` (one mat-vec). Uses workspace.scratch when f is given by U_unc.
+template <typename Scalar, int Nz>
+void Gradient(const BoxQpData<Scalar, Nz>& data, const LinearTerm<Scalar, Nz>& f,
+              const Eigen::Matrix<Scalar, Nz, 1>& u, Eigen::Matrix<Scalar, Nz, 1>& g,
+              BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  if (f.value != nullptr) {
+    g.noalias() = data.hessian * u;
+    g += *f.value;
+  } else {
+    w.scratch = u - w.unconstrained;
+    g.noalias() = data.hessian * w.scratch;
+  }
+}
+
 /// Computes g = HU + f into `g` (one mat-vec) and returns the error bound at `u`.
 template <typename Scalar, int Nz>
-Scalar Certify(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+Scalar Certify(const BoxQpData<Scalar, Nz>& data, const LinearTerm<Scalar, Nz>& f,
                const Eigen::Matrix<Scalar, Nz, 1>& u, const VectorRef<Scalar, Nz>& lb,
                const VectorRef<Scalar, Nz>& ub, Scalar tolerance, Eigen::Matrix<Scalar, Nz, 1>& g,
                BoxQpWorkspace<Scalar, Nz>& w) noexcept {
-  g.noalias() = data.hessian * u;
-  g += f;
+  Gradient<Scalar, Nz>(data, f, u, g, w);
   return BoundFromGradient<Scalar, Nz>(data, u, g, lb, ub, tolerance, w);
 }
 
@@ -249,6 +272,7 @@ void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   for (int p = k; p + 1 < a; ++p) {
     w.active_index[static_cast<std::size_t>(p)] = w.active_index[static_cast<std::size_t>(p + 1)];
     w.multipliers(p) = w.multipliers(p + 1);
+    w.active_sign(p) = w.active_sign(p + 1);
   }
   --w.num_active;
 }
@@ -314,12 +338,13 @@ Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Sc
 }
 
 /// Adds bound j (after PrepareColumn) to R, T = R⁻¹ and P = M_{:,A} R⁻¹:
-/// R' = [R r; 0 d], T' = [T −z/d; 0 1/d], P' = [P s/d], d = sqrt(Schur complement).
+/// R' = [R r; 0 d], T' = [T −z/d; 0 1/d], P' = [P s/d], d = sqrt(Schur complement), given
+/// inverse_d = 1/d. `sign` is +1 for a lower bound, −1 for an upper one, 0 for a fixed variable
+/// (its multiplier has no sign).
 template <typename Scalar, int Nz>
-void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
-  using std::sqrt;
+void AppendActive(int j, Scalar schur, Scalar inverse_d, Scalar sign, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   const int a = w.num_active;
-  const Scalar inverse_d = Scalar(1) / sqrt(schur);
+  w.active_sign(a) = sign;
   CholeskyAppendInPlace(w.factor, a, w.row, schur);
   w.inverse_factor.col(a).head(a) = w.direction.head(a) * -inverse_d;
   w.inverse_factor.row(a).head(a).setZero();
@@ -344,7 +369,7 @@ void AppendActive(int j, Scalar schur, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
 /// dual-infeasible bounds are dropped first). Cost per iteration: two gemvs (T r and P r),
 /// ≈ a²/2 + a·Nz multiply-adds (T is triangular), plus O(a·Nz) for a drop; never a refactorisation.
 template <typename Scalar, int Nz>
-ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const LinearTerm<Scalar, Nz>& f,
                                  const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub,
                                  const BoxQpSettings<Scalar>& settings, int max_iterations,
                                  BoxQpWorkspace<Scalar, Nz>& w, SolveInfo& info) noexcept {
@@ -378,7 +403,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     ++info.newton_iterations;
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, i, w);
     if (schur > pivot_floor * data.inverse_hessian(i, i)) {
-      AppendActive<Scalar, Nz>(i, schur, w);
+      AppendActive<Scalar, Nz>(i, schur, Scalar(1) / std::sqrt(schur), !(lb(i) < ub(i)) ? Scalar(0) : side(i) < 0 ? Scalar(1) : Scalar(-1), w);
     } else {
       w.state[static_cast<std::size_t>(i)] = 0;
     }
@@ -443,12 +468,12 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
       w.residual_product_valid = false;  // scratch no longer holds M v
       const Scalar best_score = w.scratch.maxCoeff();
       if (best_score > Scalar(0)) {
+        int first = Nz;  // the smallest index of the maximum: a branch-free min-reduction
         for (int i = 0; i < Nz; ++i) {
-          if (score[i] == best_score) {
-            pending = i;
-            break;
-          }
+          const int candidate = score[i] == best_score ? i : Nz;
+          first = candidate < first ? candidate : first;
         }
+        pending = first < Nz ? first : -1;
       }
       if (pending >= 0) {
         pending_side = lb(pending) - w.face_solution(pending) > w.face_solution(pending) - ub(pending)
@@ -462,12 +487,27 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     const Scalar target = pending_side < 0 ? lb(j) : ub(j);
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, j, w);
     if (!(schur > pivot_floor * data.inverse_hessian(j, j))) break;  // numerically dependent
+    const Scalar inverse_d = Scalar(1) / std::sqrt(schur);            // early: off the critical path
     // A unit change of w_j moves U by s (workspace.step) and U_j by the Schur complement.
     const Scalar sigma = pending_side < 0 ? Scalar(1) : Scalar(-1);
     const Scalar full = (target - w.face_solution(j)) * sigma / schur;  // ≥ 0
     Scalar tau = full > Scalar(0) ? full : Scalar(0);
     int blocking = -1;
-    for (int p = 0; p < w.num_active; ++p) {
+    // Usually no multiplier reaches 0 before the full step: test that first, in one branch-free
+    // (vectorised) pass, and search for the blocking one only if there is one.
+    int blocked = 0;
+    {
+      const Scalar* const sign = w.active_sign.data();
+      const Scalar* const multiplier = w.multipliers.data();
+      const Scalar* const direction = w.direction.data();
+      for (int p = 0; p < w.num_active; ++p) {
+        const Scalar lambda = sign[p] * multiplier[p];
+        const Scalar rate = -sign[p] * direction[p] * sigma;  // dλ_p/dτ
+        const Scalar lambda_plus = lambda > Scalar(0) ? lambda : Scalar(0);
+        blocked |= static_cast<int>((rate < Scalar(0)) & (lambda_plus < tau * -rate));
+      }
+    }
+    for (int p = 0; blocked != 0 && p < w.num_active; ++p) {
       const int i = w.active_index[static_cast<std::size_t>(p)];
       if (!(lb(i) < ub(i))) continue;
       const Scalar sign = side(i) < 0 ? Scalar(1) : Scalar(-1);
@@ -488,7 +528,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
     pending_weight += delta;
     if (blocking < 0) {
       w.multipliers(w.num_active) = pending_weight;
-      AppendActive<Scalar, Nz>(j, schur, w);
+      AppendActive<Scalar, Nz>(j, schur, inverse_d, !(lb(j) < ub(j)) ? Scalar(0) : sigma, w);
       w.state[static_cast<std::size_t>(j)] = pending_side;
       w.face_solution(j) = target;
       pending = -1;
@@ -521,7 +561,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Vector
 /// solve is done (returns true); otherwise the caller runs the dual active set from scratch.
 /// Uses workspace.factor, row and active_index as scratch.
 template <typename Scalar, int Nz>
-bool TryWarmFace(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>& f,
+bool TryWarmFace(const BoxQpData<Scalar, Nz>& data, const LinearTerm<Scalar, Nz>& f,
                  const VectorRef<Scalar, Nz>& lb, const VectorRef<Scalar, Nz>& ub, Scalar tol,
                  BoxQpWorkspace<Scalar, Nz>& w, SolveInfo& info) noexcept {
   const auto side = [&](int i) -> std::int8_t { return w.state[static_cast<std::size_t>(i)]; };
@@ -537,13 +577,17 @@ bool TryWarmFace(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>&
   ++info.newton_iterations;
   int p = 0;
   if (primal) {
-    w.scratch = f;  // f + H_{:,A} b_A
-    for (int i = 0; i < Nz; ++i) {
-      if (side(i) != 0) {
-        w.scratch += bound_of(i) * data.hessian.col(i);
-      } else {
-        w.active_index[static_cast<std::size_t>(p++)] = i;
+    if (f.value != nullptr) {
+      w.scratch = *f.value;  // f + H_{:,A} b_A
+      for (int i = 0; i < Nz; ++i) {
+        if (side(i) != 0) w.scratch += bound_of(i) * data.hessian.col(i);
       }
+    } else {  // = H (x − U_unc) with x_A = b_A, x_F = 0: one mat-vec
+      for (int i = 0; i < Nz; ++i) w.face_gradient(i) = (side(i) != 0 ? bound_of(i) : Scalar(0)) - w.unconstrained(i);
+      w.scratch.noalias() = data.hessian * w.face_gradient;
+    }
+    for (int i = 0; i < Nz; ++i) {
+      if (side(i) == 0) w.active_index[static_cast<std::size_t>(p++)] = i;
     }
   } else {
     for (int i = 0; i < Nz; ++i) {
@@ -646,7 +690,7 @@ ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorR
     if ((k + 1) % period == 0 && info.newton_iterations < settings.max_newton_iterations) {
       // Moré–Toraldo: the gradient iterate identifies a face; Newton finishes on it.
       StateFromPoint<Scalar, Nz>(w.iterate, lb, ub, w.state);
-      if (RunDualActiveSet<Scalar, Nz>(data, f, lb, ub, settings, settings.newton_attempt_iterations, w,
+      if (RunDualActiveSet<Scalar, Nz>(data, LinearTerm<Scalar, Nz>{&f}, lb, ub, settings, settings.newton_attempt_iterations, w,
                                    info) == ActiveSetResult::kCertified) {
         return ActiveSetResult::kCertified;
       }
@@ -660,6 +704,123 @@ ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorR
     }
   }
   return ActiveSetResult::kNotCertified;
+}
+
+/// SolveBoxQp and SolveBoxQpFromMinimiser: `linear` is f, or nullptr when the QP is given by its
+/// unconstrained minimiser (then `unconstrained_minimiser` is that minimiser, not a seed).
+template <typename Scalar, int Nz>
+SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>* linear,
+                const Eigen::Matrix<Scalar, Nz, 1>* unconstrained_minimiser, const VectorRef<Scalar, Nz>& lower,
+                const VectorRef<Scalar, Nz>& upper, const Eigen::Matrix<Scalar, Nz, 1>* warm_start,
+                const BoxQpSettings<Scalar>& settings, BoxQpWorkspace<Scalar, Nz>& workspace,
+                Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+  const LinearTerm<Scalar, Nz> f{linear};
+  SolveInfo info;
+  info.optimality = std::numeric_limits<double>::infinity();
+  BoxQpWorkspace<Scalar, Nz>& w = workspace;
+  const Scalar limit = settings.input_limit;
+  const Scalar tol = settings.tolerance;
+
+  const bool valid =
+      limit > Scalar(0) && tol > Scalar(0) && data.min_eigenvalue > Scalar(0) &&
+      data.max_eigenvalue >= data.min_eigenvalue && data.gradient_step > Scalar(0) &&
+      data.momentum >= Scalar(0) && data.momentum < Scalar(1) &&
+      ProblemVectorsValid<Scalar, Nz>(linear != nullptr ? *linear : VectorRef<Scalar, Nz>(*unconstrained_minimiser), lower,
+                                      upper, limit) &&
+      (warm_start == nullptr || WithinLimit<Scalar, Nz>(*warm_start, limit));
+  if (!valid) {
+    SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
+    return info;
+  }
+  // The warm start is read before `solution` is written (they may alias).
+  if (warm_start != nullptr) StateFromPoint<Scalar, Nz>(*warm_start, lower, upper, w.state);
+
+  // Phase 1: the unconstrained minimiser, −M f, or the caller's value of it. Test finiteness and
+  // box membership in one pass (NaN fails both comparisons).
+  bool inside = true;
+  bool finite = true;
+  if (unconstrained_minimiser != nullptr) {
+    for (int i = 0; i < Nz; ++i) {
+      const Scalar ui = (*unconstrained_minimiser)(i);
+      w.unconstrained(i) = ui;
+      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
+      inside &= (ui >= lower(i)) & (ui <= upper(i));
+    }
+  }
+  if (linear != nullptr && (unconstrained_minimiser == nullptr || !finite)) {  // recompute
+    w.unconstrained.noalias() = data.inverse_hessian * *linear;
+    inside = true;
+    finite = true;
+    for (int i = 0; i < Nz; ++i) {
+      const Scalar ui = -w.unconstrained(i);
+      w.unconstrained(i) = ui;
+      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
+      inside &= (ui >= lower(i)) & (ui <= upper(i));
+    }
+  }
+  if (!finite) {  // only possible with corrupt data (H, M)
+    SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
+    return info;
+  }
+  w.best_bound = std::numeric_limits<Scalar>::infinity();
+  ActiveSetResult result = ActiveSetResult::kNotCertified;
+  if (inside) {
+    w.face_solution = w.unconstrained;
+    Scalar bound = Certify<Scalar, Nz>(data, f, w.face_solution, lower, upper, tol, w.face_gradient, w);
+    ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    // Newton correction U ← U − M v (M v is in scratch whenever the cheap bound failed).
+    for (int r = 0; r < settings.max_refinements && bound > tol && w.residual_product_valid &&
+                    info.newton_iterations < settings.max_newton_iterations;
+         ++r) {
+      w.face_solution -= w.scratch;
+      if (!((w.face_solution.array() >= lower.array()).all() &&
+            (w.face_solution.array() <= upper.array()).all())) {
+        break;
+      }
+      ++info.newton_iterations;
+      bound = Certify<Scalar, Nz>(data, f, w.face_solution, lower, upper, tol, w.face_gradient, w);
+      ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    }
+    result = w.best_bound <= tol ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
+  } else {
+    // Phase 2a: if the warm start's face is the optimal one, one small factorisation proves it.
+    const bool warm_face_optimal =
+        warm_start != nullptr && settings.max_newton_iterations > 0 &&
+        TryWarmFace<Scalar, Nz>(data, f, lower, upper, tol, w, info);
+    if (warm_face_optimal) {
+      result = ActiveSetResult::kCertified;
+    } else {
+      // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
+      // set instead was measured slower on every recovery instance (docs/solver.md §4).
+      w.state.fill(0);
+      result = RunDualActiveSet<Scalar, Nz>(data, f, lower, upper, settings, settings.max_newton_iterations, w,
+                                            info);
+    }
+  }
+  if (result != ActiveSetResult::kCertified && !(w.best_bound < std::numeric_limits<Scalar>::infinity())) {
+    // Phase 2 did not run (Newton cap 0) or broke down: start Phase 3 from a certified projection.
+    w.face_solution = (warm_start != nullptr ? *warm_start : w.unconstrained).cwiseMax(lower).cwiseMin(upper);
+    const Scalar bound = Certify<Scalar, Nz>(data, f, w.face_solution, lower, upper, tol, w.face_gradient, w);
+    ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
+    if (w.best_bound <= tol) result = ActiveSetResult::kCertified;
+  }
+  if (result != ActiveSetResult::kCertified && w.best_bound < std::numeric_limits<Scalar>::infinity()) {
+    if (linear != nullptr) {
+      result = RunFastGradient<Scalar, Nz>(data, *linear, lower, upper, settings, w, info);
+    } else {  // the fast gradient needs f itself: form f = −H U_unc once
+      w.linear.noalias() = data.hessian * w.unconstrained;
+      w.linear = -w.linear;
+      result = RunFastGradient<Scalar, Nz>(data, VectorRef<Scalar, Nz>(w.linear), lower, upper, settings, w, info);
+    }
+  }
+  if (!(w.best_bound < std::numeric_limits<Scalar>::infinity()) || !w.best.allFinite()) {
+    SafeOutput<Scalar, Nz>(lower, upper, limit, solution);  // corrupt data: no finite iterate
+    return info;
+  }
+  solution = w.best.cwiseMax(lower).cwiseMin(upper);
+  info.optimality = static_cast<double>(w.best_bound);
+  info.status = result == ActiveSetResult::kCertified ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
+  return info;
 }
 
 }  // namespace detail
@@ -696,109 +857,32 @@ template <typename Scalar, int Nz>
                                    BoxQpWorkspace<Scalar, Nz>& workspace,
                                    Eigen::Matrix<Scalar, Nz, 1>& solution,
                                    const Eigen::Matrix<Scalar, Nz, 1>* unconstrained_minimiser = nullptr) noexcept {
-  using detail::ActiveSetResult;
-  SolveInfo info;
-  info.optimality = std::numeric_limits<double>::infinity();
-  BoxQpWorkspace<Scalar, Nz>& w = workspace;
-  const Scalar limit = settings.input_limit;
-  const Scalar tol = settings.tolerance;
+  return detail::Solve<Scalar, Nz>(data, &linear, unconstrained_minimiser, lower, upper, warm_start, settings,
+                                  workspace, solution);
+}
 
-  const bool valid =
-      limit > Scalar(0) && tol > Scalar(0) && data.min_eigenvalue > Scalar(0) &&
-      data.max_eigenvalue >= data.min_eigenvalue && data.gradient_step > Scalar(0) &&
-      data.momentum >= Scalar(0) && data.momentum < Scalar(1) &&
-      detail::ProblemVectorsValid<Scalar, Nz>(linear, lower, upper, limit) &&
-      (warm_start == nullptr || detail::WithinLimit<Scalar, Nz>(*warm_start, limit));
-  if (!valid) {
-    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
-    return info;
-  }
-  // The warm start is read before `solution` is written (they may alias).
-  if (warm_start != nullptr) detail::StateFromPoint<Scalar, Nz>(*warm_start, lower, upper, w.state);
-
-  // Phase 1: the unconstrained minimiser, −M f, or the caller's value of it. Test finiteness and
-  // box membership in one pass (NaN fails both comparisons).
-  bool inside = true;
-  bool finite = true;
-  if (unconstrained_minimiser != nullptr) {
-    for (int i = 0; i < Nz; ++i) {
-      const Scalar ui = (*unconstrained_minimiser)(i);
-      w.unconstrained(i) = ui;
-      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
-      inside &= (ui >= lower(i)) & (ui <= upper(i));
-    }
-  }
-  if (unconstrained_minimiser == nullptr || !finite) {  // a non-finite caller value: recompute
-    w.unconstrained.noalias() = data.inverse_hessian * linear;
-    inside = true;
-    finite = true;
-    for (int i = 0; i < Nz; ++i) {
-      const Scalar ui = -w.unconstrained(i);
-      w.unconstrained(i) = ui;
-      finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
-      inside &= (ui >= lower(i)) & (ui <= upper(i));
-    }
-  }
-  if (!finite) {  // only possible with corrupt data (H, M)
-    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
-    return info;
-  }
-  w.best_bound = std::numeric_limits<Scalar>::infinity();
-  ActiveSetResult result = ActiveSetResult::kNotCertified;
-  if (inside) {
-    w.face_solution = w.unconstrained;
-    Scalar bound = detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol,
-                                               w.face_gradient, w);
-    detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
-    // Newton correction U ← U − M v (M v is in scratch whenever the cheap bound failed).
-    for (int r = 0; r < settings.max_refinements && bound > tol && w.residual_product_valid &&
-                    info.newton_iterations < settings.max_newton_iterations;
-         ++r) {
-      w.face_solution -= w.scratch;
-      if (!((w.face_solution.array() >= lower.array()).all() &&
-            (w.face_solution.array() <= upper.array()).all())) {
-        break;
-      }
-      ++info.newton_iterations;
-      bound = detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol,
-                                          w.face_gradient, w);
-      detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
-    }
-    result = w.best_bound <= tol ? ActiveSetResult::kCertified : ActiveSetResult::kNotCertified;
-  } else {
-    // Phase 2a: if the warm start's face is the optimal one, one small factorisation proves it.
-    const bool warm_face_optimal =
-        warm_start != nullptr && settings.max_newton_iterations > 0 &&
-        detail::TryWarmFace<Scalar, Nz>(data, linear, lower, upper, tol, w, info);
-    if (warm_face_optimal) {
-      result = ActiveSetResult::kCertified;
-    } else {
-      // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
-      // set instead was measured slower on every recovery instance (docs/solver.md §4).
-      w.state.fill(0);
-      result = detail::RunDualActiveSet<Scalar, Nz>(data, linear, lower, upper, settings,
-                                                    settings.max_newton_iterations, w, info);
-    }
-  }
-  if (result != ActiveSetResult::kCertified && !(w.best_bound < std::numeric_limits<Scalar>::infinity())) {
-    // Phase 2 did not run (Newton cap 0) or broke down: start Phase 3 from a certified projection.
-    w.face_solution = (warm_start != nullptr ? *warm_start : w.unconstrained).cwiseMax(lower).cwiseMin(upper);
-    const Scalar bound =
-        detail::Certify<Scalar, Nz>(data, linear, w.face_solution, lower, upper, tol, w.face_gradient, w);
-    detail::ConsiderBest<Scalar, Nz>(w.face_solution, bound, w);
-    if (w.best_bound <= tol) result = ActiveSetResult::kCertified;
-  }
-  if (result != ActiveSetResult::kCertified && w.best_bound < std::numeric_limits<Scalar>::infinity()) {
-    result = detail::RunFastGradient<Scalar, Nz>(data, linear, lower, upper, settings, w, info);
-  }
-  if (!(w.best_bound < std::numeric_limits<Scalar>::infinity()) || !w.best.allFinite()) {
-    detail::SafeOutput<Scalar, Nz>(lower, upper, limit, solution);  // corrupt data: no finite iterate
-    return info;
-  }
-  solution = w.best.cwiseMax(lower).cwiseMin(upper);
-  info.optimality = static_cast<double>(w.best_bound);
-  info.status = result == ActiveSetResult::kCertified ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
-  return info;
+/// Solves the same QP with the linear term given through its unconstrained minimiser: the QP
+/// with f = −H·minimiser, taken as exact (f itself is never formed). For a caller that already
+/// has the minimiser, like a generated controller's K z + k0 (mpc_step.hpp), this saves forming
+/// f and the mat-vec −M f; every certificate uses the gradient H(U − minimiser) instead of
+/// HU + f. A caller whose minimiser only approximates −M f of its real f (to within δ in the
+/// 2-norm) adds √(L/μ)·δ to the returned bound: the box QP's solution moves by at most that
+/// when f changes by H·(its minimiser's change) (docs/solver.md §3a).
+///
+/// @param minimiser  the unconstrained minimiser (dim Nz), |entries| ≤ settings.input_limit
+///                   (else kInvalidInput); may not alias the workspace.
+/// The other parameters, the result and the output are those of SolveBoxQp.
+template <typename Scalar, int Nz>
+[[nodiscard]] SolveInfo SolveBoxQpFromMinimiser(const BoxQpData<Scalar, Nz>& data,
+                                                const Eigen::Matrix<Scalar, Nz, 1>& minimiser,
+                                                const Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>& lower,
+                                                const Eigen::Ref<const Eigen::Matrix<Scalar, Nz, 1>>& upper,
+                                                const Eigen::Matrix<Scalar, Nz, 1>* warm_start,
+                                                const BoxQpSettings<Scalar>& settings,
+                                                BoxQpWorkspace<Scalar, Nz>& workspace,
+                                                Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
+  return detail::Solve<Scalar, Nz>(data, nullptr, &minimiser, lower, upper, warm_start, settings, workspace,
+                                  solution);
 }
 
 }  // namespace holdfast::runtime

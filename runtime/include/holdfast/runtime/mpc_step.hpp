@@ -65,7 +65,7 @@ struct MpcProblem {
   /// Caller-owned memory of one controller instance.
   struct Workspace {
     BoxQpWorkspace<Scalar, Nu * N> solver;
-    DecisionVector linear;         ///< f of the last step
+    DecisionVector linear;         ///< f of the last step that formed it (see MpcStep)
     DecisionVector solution;       ///< U* of the last step
     DecisionVector warm_start;     ///< shifted previous solution
     DecisionVector lower, upper;   ///< the bounds of the last step's QP (deviation from trim)
@@ -269,6 +269,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   // Common case first: the unconstrained minimiser from one precomputed map, certified a priori
   // (unconstrained.hpp). If it sits inside the box by more than its rounding bound, it is the
   // QP's solution and neither f, H nor the solver are needed.
+  Scalar minimiser_error = std::numeric_limits<Scalar>::infinity();  // bound on ‖K z + k0 − U_unc‖₂
   if (p.unconstrained_map != nullptr) {
     constexpr int Nq = 2 * Nx + Np * N + Nd;
     using ParameterMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nq, Nq == 1 ? Eigen::ColMajor : kRowMajor>>;
@@ -284,6 +285,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     const Scalar error =
         ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
     const Scalar bound = error * detail::SqrtOf(Scalar(Nz));
+    minimiser_error = bound;
     bool interior = bound <= p.tolerance;
     for (int i = 0; i < Nz && interior; ++i) {
       // Written so that NaN fails the test.
@@ -298,6 +300,39 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       return info;
     }
   }
+
+  const DecisionVector* warm = nullptr;
+  if (w.has_solution) {
+    w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
+    w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
+    warm = &w.warm_start;
+  }
+  const BoxQpData<Scalar, Nz> data =
+      MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
+  BoxQpSettings<Scalar> settings;
+  settings.tolerance = p.tolerance;
+  settings.max_newton_iterations = p.max_newton_iterations;
+  settings.max_gradient_iterations = p.max_gradient_iterations;
+
+  // The constrained step, without forming f: the solver takes the QP whose unconstrained
+  // minimiser is exactly Ũ = K z + k0 (f̃ = −HŨ). Its solution is within √(L/μ)·‖Ũ − U_unc‖₂
+  // of the real one (the H-norm projection onto the box is non-expansive, docs/solver.md §3a),
+  // so the solver works to the tolerance minus that and the step reports the sum. Only when
+  // the a-priori error is too large for that (float, or huge states) or Ũ is beyond the solver's
+  // input limit is f formed.
+  const Scalar perturbation = detail::SqrtOf(p.eigenvalue_max / p.eigenvalue_min) * minimiser_error;
+  if (perturbation <= Scalar(0.5) * p.tolerance) {  // false for NaN and +inf
+    settings.tolerance = p.tolerance - perturbation;
+    StepInfo info = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm, settings,
+                                                        w.solver, w.solution);
+    settings.tolerance = p.tolerance;
+    if (info.status != SolveStatus::kInvalidInput) {
+      info.optimality += static_cast<double>(perturbation);
+      detail::FinishStep(p, w, preview, thrust);
+      return info;
+    }
+  }
+
   {
     // f row by row: one pass over the three row-major maps (fixed-size dot products), instead of
     // three general row-major gemvs (measured ≈ 2× slower on these shapes).
@@ -319,19 +354,6 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     using DisturbanceMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
     w.linear.noalias() += DisturbanceMap(p.disturbance_map) * w.disturbance_estimate;
   }
-
-  const DecisionVector* warm = nullptr;
-  if (w.has_solution) {
-    w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
-    w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
-    warm = &w.warm_start;
-  }
-  const BoxQpData<Scalar, Nz> data =
-      MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
-  BoxQpSettings<Scalar> settings;
-  settings.tolerance = p.tolerance;
-  settings.max_newton_iterations = p.max_newton_iterations;
-  settings.max_gradient_iterations = p.max_gradient_iterations;
   // The fast path's K z + k0 is −M f up to rounding: the solver starts from it instead of
   // spending a mat-vec on −M f (its certificates use f itself, so nothing depends on which).
   const DecisionVector* unconstrained = p.unconstrained_map != nullptr ? &w.unconstrained : nullptr;
