@@ -185,8 +185,10 @@ class Emitter {
       Array(out, "kObserverDisturbanceGain", of.observer_disturbance_gain, "Steady-state Kalman gain L_d.");
     }
     const UnconstrainedMap unc = ComputeUnconstrainedMap(qp, is_float_ ? std::ldexp(1.0, -24) : std::ldexp(1.0, -53));
-    Array(out, "kUnconstrainedMap", unc.map,
-          "K = −H⁻¹ [Fx Fr Fw Fd]: U_unc = K z + k0, z = [x − x_p; x_ref − x_p; vec(preview); d̂] (common case).");
+    // Column-major (one row of this array per column of K): the step sums z_j K_{:,j} and skips
+    // the exact zeros of z (a zero reference, unpreviewed channels), reading only those columns.
+    Array(out, "kUnconstrainedMap", unc.map.transpose(),
+          "K = −H⁻¹ [Fx Fr Fw Fd], column-major: U_unc = K z + k0, z = [x − x_p; x_ref − x_p; vec(preview); d̂] (common case).");
     Array(out, "kUnconstrainedConstant", unc.constant.transpose(), "k0 = −H⁻¹ f0.");
     Array(out, "kUnconstrainedColumnError", unc.column_error.transpose(),
           "c_j: |fl(K z + k0) − U_unc| ≤ Σ c_j |z_j| + c_0 componentwise (rounding of the map and of its evaluation).");

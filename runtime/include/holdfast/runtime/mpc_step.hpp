@@ -96,7 +96,7 @@ struct MpcProblem {
   const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
   const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
   // The unconstrained minimiser as one map (generator/include/holdfast/gen/unconstrained.hpp).
-  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × (2 Nx + Np·N + Nd)), row-major
+  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × (2 Nx + Np·N + Nd)), column-major
   const Scalar* unconstrained_constant = nullptr;     ///< k0 (Nu·N)
   const Scalar* unconstrained_column_error = nullptr; ///< c_j (2 Nx + Np·N + Nd)
   Scalar unconstrained_constant_error = Scalar(0);    ///< c_0
@@ -272,7 +272,6 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   Scalar minimiser_error = std::numeric_limits<Scalar>::infinity();  // bound on ‖K z + k0 − U_unc‖₂
   if (p.unconstrained_map != nullptr) {
     constexpr int Nq = 2 * Nx + Np * N + Nd;
-    using ParameterMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nq, Nq == 1 ? Eigen::ColMajor : kRowMajor>>;
     using ParameterVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nq, 1>>;
     w.parameters.template head<Nx>() = deviation;
     w.parameters.template segment<Nx>(Nx) = x_reference - x_p;
@@ -280,8 +279,34 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       w.parameters.template segment<Np * N>(2 * Nx) = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>(preview.data());
     }
     if constexpr (Nd > 0) w.parameters.template tail<Nd>() = w.disturbance_estimate;
-    w.unconstrained.noalias() = ParameterMap(p.unconstrained_map) * w.parameters;
-    w.unconstrained += DecisionMap(p.unconstrained_constant);
+    // K z + k0 column by column, skipping the exact zeros of z (a zero reference and the channels
+    // nobody previews are common): the product is bound by reading K, so each skipped column
+    // saves its share. Every entry is summed k0, j = 0, 1, 2, … whatever the SIMD width; the
+    // error bound below holds for any order, and skipped terms are exact zeros.
+    int nonzero[Nq];
+    int count = 0;
+    for (int j = 0; j < Nq; ++j) {
+      nonzero[count] = j;
+      count += w.parameters(j) != Scalar(0) ? 1 : 0;
+    }
+    const auto column = [&](int q) { return p.unconstrained_map + static_cast<std::ptrdiff_t>(nonzero[q]) * Nz; };
+    Scalar* const u = w.unconstrained.data();
+    for (int i = 0; i < Nz; ++i) u[i] = p.unconstrained_constant[i];
+    int q = 0;
+    for (; q + 4 <= count; q += 4) {  // four columns per pass over U
+      const Scalar* const k0 = column(q);
+      const Scalar* const k1 = column(q + 1);
+      const Scalar* const k2 = column(q + 2);
+      const Scalar* const k3 = column(q + 3);
+      const Scalar z0 = w.parameters(nonzero[q]), z1 = w.parameters(nonzero[q + 1]);
+      const Scalar z2 = w.parameters(nonzero[q + 2]), z3 = w.parameters(nonzero[q + 3]);
+      for (int i = 0; i < Nz; ++i) u[i] = u[i] + z0 * k0[i] + z1 * k1[i] + z2 * k2[i] + z3 * k3[i];
+    }
+    for (; q < count; ++q) {
+      const Scalar* const kq = column(q);
+      const Scalar zq = w.parameters(nonzero[q]);
+      for (int i = 0; i < Nz; ++i) u[i] += zq * kq[i];
+    }
     const Scalar error =
         ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
     const Scalar bound = error * detail::SqrtOf(Scalar(Nz));
