@@ -3,8 +3,14 @@
 /// The controller step that every generated controller exposes (generated/<name>/<name>.hpp).
 ///
 ///   f  = Fx (x − x_p) + Fr (x_ref − x_p) + Fw vec(preview) + f0
-///   U* = argmin ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub        (SolveBoxQp, box_qp.hpp)
+///   U* = argmin ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub        (box_qp.hpp)
 ///   thrust = F_trim + U*_0
+///
+/// computed as: Ũ = K z + k0 (the unconstrained minimiser −H⁻¹f through one precomputed map,
+/// with an a-priori error bound); if Ũ is inside the box by more than that bound, U* = Ũ;
+/// otherwise SolveBoxQpFromMinimiser on the QP whose minimiser is Ũ, with √(L/μ) times Ũ's error
+/// added to the reported bound, or — when that term would exceed half the tolerance — f formed
+/// and SolveBoxQp (docs/solver.md §3a).
 ///
 /// Contract, for an onboard integrator:
 /// - No heap, no exceptions, bounded work (the solver's iteration caps); all memory is the
