@@ -134,8 +134,8 @@ TEST_CASE("SolveBoxQpFromMinimiser: a non-finite or huge minimiser gives kInvali
     Vector<20> minimiser = MinimiserOf<20>(*qp, 0.0, rng).value;
     minimiser(7) = bad;
     Vector<20> u;
-    const SolveInfo info =
-        SolveBoxQpFromMinimiser<double, 20>(qp->Data(), minimiser, qp->lower, qp->upper, nullptr, settings, *workspace, u);
+    const SolveInfo info = SolveBoxQpFromMinimiser<double, 20>(qp->Data(), minimiser, qp->lower, qp->upper, nullptr,
+                                                               settings, *workspace, u);
     CHECK(info.status == SolveStatus::kInvalidInput);
     CHECK(u == safe);
     CHECK(std::isinf(info.optimality));

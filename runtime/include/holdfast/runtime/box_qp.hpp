@@ -403,7 +403,8 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
     ++info.newton_iterations;
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, i, w);
     if (schur > pivot_floor * data.inverse_hessian(i, i)) {
-      AppendActive<Scalar, Nz>(i, schur, Scalar(1) / std::sqrt(schur), !(lb(i) < ub(i)) ? Scalar(0) : side(i) < 0 ? Scalar(1) : Scalar(-1), w);
+      const Scalar sign = !(lb(i) < ub(i)) ? Scalar(0) : side(i) < 0 ? Scalar(1) : Scalar(-1);
+      AppendActive<Scalar, Nz>(i, schur, Scalar(1) / std::sqrt(schur), sign, w);
     } else {
       w.state[static_cast<std::size_t>(i)] = 0;
     }
@@ -690,8 +691,8 @@ ActiveSetResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const VectorR
     if ((k + 1) % period == 0 && info.newton_iterations < settings.max_newton_iterations) {
       // Moré–Toraldo: the gradient iterate identifies a face; Newton finishes on it.
       StateFromPoint<Scalar, Nz>(w.iterate, lb, ub, w.state);
-      if (RunDualActiveSet<Scalar, Nz>(data, LinearTerm<Scalar, Nz>{&f}, lb, ub, settings, settings.newton_attempt_iterations, w,
-                                   info) == ActiveSetResult::kCertified) {
+      if (RunDualActiveSet<Scalar, Nz>(data, LinearTerm<Scalar, Nz>{&f}, lb, ub, settings,
+                                       settings.newton_attempt_iterations, w, info) == ActiveSetResult::kCertified) {
         return ActiveSetResult::kCertified;
       }
       // If the attempt produced a better point than the gradient iterate, restart from it.
@@ -725,8 +726,8 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, const VectorRef<Scalar, Nz>* 
       limit > Scalar(0) && tol > Scalar(0) && data.min_eigenvalue > Scalar(0) &&
       data.max_eigenvalue >= data.min_eigenvalue && data.gradient_step > Scalar(0) &&
       data.momentum >= Scalar(0) && data.momentum < Scalar(1) &&
-      ProblemVectorsValid<Scalar, Nz>(linear != nullptr ? *linear : VectorRef<Scalar, Nz>(*unconstrained_minimiser), lower,
-                                      upper, limit) &&
+      ProblemVectorsValid<Scalar, Nz>(
+          linear != nullptr ? *linear : VectorRef<Scalar, Nz>(*unconstrained_minimiser), lower, upper, limit) &&
       (warm_start == nullptr || WithinLimit<Scalar, Nz>(*warm_start, limit));
   if (!valid) {
     SafeOutput<Scalar, Nz>(lower, upper, limit, solution);
