@@ -92,7 +92,15 @@ TEST_CASE("koch2017: the constrained step forms f only when the minimiser's erro
   const auto near = ctl::Step(ctl::StateVector(dx), ctl::StateVector::Zero(), p, workspace, thrust);
   CHECK(near.status == runtime::SolveStatus::kConverged);
   CHECK(near.optimality <= 1e-6);
-  CHECK(near.optimality > 0.0);  // includes the minimiser's error term
+  // The reported bound includes √(L/μ)·√Nz·e, e = Σ c_j |z_j| + c_0 the a-priori error of K z + k0.
+  const auto& problem = ctl::problem();
+  double e = problem.unconstrained_constant_error;
+  for (int j = 0; j < 12; ++j) e += problem.unconstrained_column_error[j] * std::abs(dx(j));
+  for (int j = 0; j < 60; ++j) e += problem.unconstrained_column_error[24 + j] * std::abs(p.data()[j]);
+  const double term = std::sqrt(problem.eigenvalue_max / problem.eigenvalue_min) * std::sqrt(60.0) * e;
+  CAPTURE(term);
+  CHECK(term > 1e-9);
+  CHECK(near.optimality >= term);
   CHECK(workspace.linear.array().isNaN().all());  // f never formed
   CHECK((workspace.solution - instance.solution).cwiseAbs().maxCoeff() < 1e-6);
 

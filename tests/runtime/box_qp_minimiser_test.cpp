@@ -106,7 +106,9 @@ TEST_CASE("SolveBoxQpFromMinimiser: with the warm face right, one small factoris
   }
 }
 
-TEST_CASE("SolveBoxQpFromMinimiser: the gradient phase (Newton off or starved) forms f once and keeps the bound") {
+// Phase 3 needs f itself: in this mode it forms f = fl(−H·minimiser) once. (The Newton attempts
+// inside Phase 3 are not reached here: Phase 2 uses up the Newton cap before Phase 3 starts.)
+TEST_CASE("SolveBoxQpFromMinimiser: the gradient phase (Newton off or capped) stays feasible and keeps the bound") {
   std::mt19937 rng(99);
   const auto qp = test::MakeRandomBoxQp<60>(rng, 1e3, 30);
   const CallerMinimiser<60> m = MinimiserOf<60>(*qp, 0.0, rng);
@@ -116,7 +118,7 @@ TEST_CASE("SolveBoxQpFromMinimiser: the gradient phase (Newton off or starved) f
   const SolveInfo capped = SolveAndCheck<60>(*qp, m, nullptr, gradient_only, false);
   CHECK(capped.gradient_iterations == 50);
   BoxQpSettings<double> starved;
-  starved.max_newton_iterations = 20;  // Phase 2 needs ≈ 30; the gradient phase's attempts finish
+  starved.max_newton_iterations = 20;  // Phase 2 needs ≈ 30: capped, the fast gradient finishes
   starved.newton_attempt_period = 10;
   const SolveInfo finished = SolveAndCheck<60>(*qp, m, nullptr, starved, true);
   CHECK(finished.gradient_iterations >= 1);

@@ -866,7 +866,8 @@ template <typename Scalar, int Nz>
 /// with f = −H·minimiser, taken as exact (f itself is never formed). For a caller that already
 /// has the minimiser, like a generated controller's K z + k0 (mpc_step.hpp), this saves forming
 /// f and the mat-vec −M f; every certificate uses the gradient H(U − minimiser) instead of
-/// HU + f. A caller whose minimiser only approximates −M f of its real f (to within δ in the
+/// HU + f. (Only Phase 3, the fast gradient, forms f = fl(−H·minimiser) once; its certificates
+/// are then rigorous up to that product's rounding as well, of the size of g's own rounding.) A caller whose minimiser only approximates −M f of its real f (to within δ in the
 /// 2-norm) adds √(L/μ)·δ to the returned bound: the box QP's solution moves by at most that
 /// when f changes by H·(its minimiser's change) (docs/solver.md §3a).
 ///

@@ -8,9 +8,9 @@
 ///
 /// computed as: Ũ = K z + k0 (the unconstrained minimiser −H⁻¹f through one precomputed map,
 /// with an a-priori error bound); if Ũ is inside the box by more than that bound, U* = Ũ;
-/// otherwise SolveBoxQpFromMinimiser on the QP whose minimiser is Ũ, with √(L/μ) times Ũ's error
-/// added to the reported bound, or — when that term would exceed half the tolerance — f formed
-/// and SolveBoxQp (docs/solver.md §3a).
+/// otherwise (double controllers) SolveBoxQpFromMinimiser on the QP whose minimiser is Ũ, with
+/// √(L/μ) times Ũ's error added to the reported bound, or — when that term would exceed half the
+/// tolerance, and always in float — f formed and SolveBoxQp (docs/solver.md §3a).
 ///
 /// Contract, for an onboard integrator:
 /// - No heap, no exceptions, bounded work (the solver's iteration caps); all memory is the
@@ -53,7 +53,8 @@ using StepInfo = SolveInfo;
 /// it the linear prediction is meaningless and float arithmetic could overflow.
 inline constexpr double kSignalLimit = 1e6;
 
-/// The constant data of a generated controller: views over its constexpr arrays (row-major).
+/// The constant data of a generated controller: views over its constexpr arrays (row-major,
+/// except the unconstrained map K, which is column-major).
 template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0>
 struct MpcProblem {
   using Scalar = Scalar_;
@@ -348,19 +349,23 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   // The constrained step, without forming f: the solver takes the QP whose unconstrained
   // minimiser is exactly Ũ = K z + k0 (f̃ = −HŨ). Its solution is within √(L/μ)·‖Ũ − U_unc‖₂
   // of the real one (the H-norm projection onto the box is non-expansive, docs/solver.md §3a),
-  // so the solver works to the tolerance minus that and the step reports the sum. Only when
-  // the a-priori error is too large for that (float, or huge states) or Ũ is beyond the solver's
-  // input limit is f formed.
-  const Scalar perturbation = detail::SqrtOf(p.eigenvalue_max / p.eigenvalue_min) * minimiser_error;
-  if (perturbation <= Scalar(0.5) * p.tolerance) {  // false for NaN and +inf
-    settings.tolerance = p.tolerance - perturbation;
-    StepInfo info = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm, settings,
-                                                        w.solver, w.solution);
-    settings.tolerance = p.tolerance;
-    if (info.status != SolveStatus::kInvalidInput) {
-      info.optimality += static_cast<double>(perturbation);
-      detail::FinishStep(p, w, preview, thrust);
-      return info;
+  // so the solver works to the tolerance minus that and the step reports the sum (both rounded
+  // outwards by a few ulps). Only when the a-priori error is too large for that (huge states) or
+  // Ũ is beyond the solver's input limit is f formed. Double only: the generator's error bound
+  // for K is against the double data, and a float controller stores H and F rounded to float.
+  if constexpr (sizeof(Scalar) >= sizeof(double)) {
+    constexpr Scalar kOutward = Scalar(1) + Scalar(8) * std::numeric_limits<Scalar>::epsilon();
+    const Scalar perturbation = detail::SqrtOf(p.eigenvalue_max / p.eigenvalue_min) * minimiser_error * kOutward;
+    if (perturbation <= Scalar(0.5) * p.tolerance) {  // false for NaN and +inf
+      settings.tolerance = (p.tolerance - perturbation) / kOutward;
+      StepInfo info = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm, settings,
+                                                          w.solver, w.solution);
+      settings.tolerance = p.tolerance;
+      if (info.status != SolveStatus::kInvalidInput) {
+        info.optimality += static_cast<double>(perturbation);
+        detail::FinishStep(p, w, preview, thrust);
+        return info;
+      }
     }
   }
 
