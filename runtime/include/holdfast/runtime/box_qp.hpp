@@ -377,6 +377,11 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
   const Scalar pivot_floor = Scalar(64) * eps;
   const auto side = [&](int i) -> std::int8_t { return w.state[static_cast<std::size_t>(i)]; };
   const auto bound_of = [&](int i) -> Scalar { return side(i) < 0 ? lb(i) : ub(i); };
+  // The sign an active bound's multiplier must have: +1 at lb, −1 at ub, 0 for a fixed variable
+  // (no sign); stored per active position (workspace.active_sign) when the bound is appended.
+  const auto sign_at = [&](int i, std::int8_t at) -> Scalar {
+    return !(lb(i) < ub(i)) ? Scalar(0) : at < 0 ? Scalar(1) : Scalar(-1);
+  };
   int iterations = 0;
   const auto budget_left = [&]() {
     return iterations < max_iterations && info.newton_iterations < settings.max_newton_iterations;
@@ -403,8 +408,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
     ++info.newton_iterations;
     const Scalar schur = PrepareColumn<Scalar, Nz>(data, i, w);
     if (schur > pivot_floor * data.inverse_hessian(i, i)) {
-      const Scalar sign = !(lb(i) < ub(i)) ? Scalar(0) : side(i) < 0 ? Scalar(1) : Scalar(-1);
-      AppendActive<Scalar, Nz>(i, schur, Scalar(1) / std::sqrt(schur), sign, w);
+      AppendActive<Scalar, Nz>(i, schur, Scalar(1) / std::sqrt(schur), sign_at(i, side(i)), w);
     } else {
       w.state[static_cast<std::size_t>(i)] = 0;
     }
@@ -422,9 +426,8 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
       int worst = -1;
       Scalar worst_value = Scalar(0);
       for (int p = 0; p < w.num_active; ++p) {
-        const int i = w.active_index[static_cast<std::size_t>(p)];
-        if (!(lb(i) < ub(i))) continue;  // fixed variable: its multiplier has no sign
-        const Scalar lambda = side(i) < 0 ? w.multipliers(p) : -w.multipliers(p);
+        if (w.active_sign(p) == Scalar(0)) continue;  // fixed variable: its multiplier has no sign
+        const Scalar lambda = w.active_sign(p) * w.multipliers(p);
         if (lambda < worst_value) {
           worst_value = lambda;
           worst = p;
@@ -509,9 +512,8 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
       }
     }
     for (int p = 0; blocked != 0 && p < w.num_active; ++p) {
-      const int i = w.active_index[static_cast<std::size_t>(p)];
-      if (!(lb(i) < ub(i))) continue;
-      const Scalar sign = side(i) < 0 ? Scalar(1) : Scalar(-1);
+      const Scalar sign = w.active_sign(p);
+      if (sign == Scalar(0)) continue;  // fixed variable
       const Scalar lambda = sign * w.multipliers(p);
       const Scalar rate = -sign * w.direction(p) * sigma;  // dλ_i/dτ
       // λ_i reaches 0 at λ_i / −rate; compare without dividing (divide only on a new minimum).
@@ -529,7 +531,7 @@ ActiveSetResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const Linear
     pending_weight += delta;
     if (blocking < 0) {
       w.multipliers(w.num_active) = pending_weight;
-      AppendActive<Scalar, Nz>(j, schur, inverse_d, !(lb(j) < ub(j)) ? Scalar(0) : sigma, w);
+      AppendActive<Scalar, Nz>(j, schur, inverse_d, sign_at(j, pending_side), w);
       w.state[static_cast<std::size_t>(j)] = pending_side;
       w.face_solution(j) = target;
       pending = -1;
@@ -867,8 +869,9 @@ template <typename Scalar, int Nz>
 /// has the minimiser, like a generated controller's K z + k0 (mpc_step.hpp), this saves forming
 /// f and the mat-vec −M f; every certificate uses the gradient H(U − minimiser) instead of
 /// HU + f. (Only Phase 3, the fast gradient, forms f = fl(−H·minimiser) once; its certificates
-/// are then rigorous up to that product's rounding as well, of the size of g's own rounding.) A caller whose minimiser only approximates −M f of its real f (to within δ in the
-/// 2-norm) adds √(L/μ)·δ to the returned bound: the box QP's solution moves by at most that
+/// are then rigorous up to that product's rounding as well, of the size of g's own rounding.)
+/// A caller whose minimiser only approximates −M f of its real f (to within δ in the 2-norm)
+/// adds √(L/μ)·δ to the returned bound: the box QP's solution moves by at most that
 /// when f changes by H·(its minimiser's change) (docs/solver.md §3a).
 ///
 /// @param minimiser  the unconstrained minimiser (dim Nz), |entries| ≤ settings.input_limit

@@ -316,9 +316,8 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     }
     const Scalar error =
         ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
-    const Scalar bound = error * detail::SqrtOf(Scalar(Nz));
-    minimiser_error = bound;
-    bool interior = bound <= p.tolerance;
+    minimiser_error = error * detail::SqrtOf(Scalar(Nz));
+    bool interior = minimiser_error <= p.tolerance;
     for (int i = 0; i < Nz && interior; ++i) {
       // Written so that NaN fails the test.
       interior = w.unconstrained(i) - error > w.lower(i) && w.unconstrained(i) + error < w.upper(i);
@@ -327,7 +326,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       w.solution = w.unconstrained;
       StepInfo info;
       info.status = SolveStatus::kConverged;
-      info.optimality = static_cast<double>(bound);
+      info.optimality = static_cast<double>(minimiser_error);
       detail::FinishStep(p, w, preview, thrust);
       return info;
     }
