@@ -7,8 +7,13 @@
 ///
 /// Flops: size³/3 per factorisation, 2·size² per solve, O(size) per append (given R⁻ᵀc),
 /// O(size²) per delete.
+///
+/// The matrix arguments are any column-major Eigen matrix with contiguous columns of fixed
+/// length (the capacity): a fixed-size Matrix or a Map over a workspace array, passed as an
+/// lvalue or as a temporary Map; vectors likewise.
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -20,9 +25,11 @@ namespace holdfast::runtime {
 /// inner loops are independent axpys over contiguous columns (no dependency chain). Returns
 /// false when a pivot is not positive (not numerically positive definite, or NaN); a nearly
 /// singular block shows up as a huge or non-finite solution, which the caller must reject.
-template <typename Scalar, int Capacity>
-[[nodiscard]] bool CholeskyLowerInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& a, int size) noexcept {
+template <typename Matrix>
+[[nodiscard]] bool CholeskyLowerInPlace(Matrix&& a, int size) noexcept {
   using std::sqrt;
+  using Scalar = typename std::decay_t<Matrix>::Scalar;
+  constexpr int Capacity = std::decay_t<Matrix>::RowsAtCompileTime;
   Scalar* const data = a.data();
   for (int k = 0; k < size; ++k) {
     Scalar* const col_k = data + static_cast<std::ptrdiff_t>(k) * Capacity;
@@ -42,9 +49,10 @@ template <typename Scalar, int Capacity>
 }
 
 /// Solves L Lᵀ x = b in place with the factor of CholeskyLowerInPlace.
-template <typename Scalar, int Capacity>
-void CholeskyLowerSolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& l, int size,
-                               Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+template <typename Matrix, typename Vector>
+void CholeskyLowerSolveInPlace(const Matrix& l, int size, Vector&& b) noexcept {
+  using Scalar = typename Matrix::Scalar;
+  constexpr int Capacity = Matrix::RowsAtCompileTime;
   const Scalar* const data = l.data();
   for (int j = 0; j < size; ++j) {  // L y = b, column-oriented
     const Scalar* const col_j = data + static_cast<std::ptrdiff_t>(j) * Capacity;
@@ -61,37 +69,33 @@ void CholeskyLowerSolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& 
 }
 
 /// Solves Rᵀ y = b in place (row-oriented: dot products of contiguous columns).
-template <typename Scalar, int Capacity>
-void CholeskyForwardInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
-                            Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+template <typename Matrix, typename Vector>
+void CholeskyForwardInPlace(const Matrix& r, int size, Vector&& b) noexcept {
   for (int j = 0; j < size; ++j) b(j) = (b(j) - r.col(j).head(j).dot(b.head(j))) / r(j, j);
 }
 
 /// Solves R x = y in place (column-oriented: axpys of contiguous columns).
-template <typename Scalar, int Capacity>
-void CholeskyBackwardInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
-                             Eigen::Matrix<Scalar, Capacity, 1>& y) noexcept {
+template <typename Matrix, typename Vector>
+void CholeskyBackwardInPlace(const Matrix& r, int size, Vector&& y) noexcept {
   for (int j = size - 1; j >= 0; --j) {
     y(j) /= r(j, j);
-    const Scalar xj = y(j);
+    const typename Matrix::Scalar xj = y(j);
     y.head(j) -= xj * r.col(j).head(j);
   }
 }
 
 /// Grows the factor of A (size×size) to that of [A c; cᵀ d] given row = R⁻ᵀc (from
 /// CholeskyForwardInPlace) and schur = d − ‖row‖² > 0. O(size). Requires size < Capacity.
-template <typename Scalar, int Capacity>
-void CholeskyAppendInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
-                           const Eigen::Matrix<Scalar, Capacity, 1>& row, Scalar schur) noexcept {
+template <typename Matrix, typename Vector, typename Scalar>
+void CholeskyAppendInPlace(Matrix&& r, int size, const Vector& row, Scalar schur) noexcept {
   using std::sqrt;
   r.col(size).head(size) = row.head(size);
   r(size, size) = sqrt(schur);
 }
 
 /// Solves RᵀR x = b in place (b becomes x).
-template <typename Scalar, int Capacity>
-void CholeskySolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size,
-                          Eigen::Matrix<Scalar, Capacity, 1>& b) noexcept {
+template <typename Matrix, typename Vector>
+void CholeskySolveInPlace(const Matrix& r, int size, Vector&& b) noexcept {
   CholeskyForwardInPlace(r, size, b);
   CholeskyBackwardInPlace(r, size, b);
 }
@@ -101,10 +105,10 @@ void CholeskySolveInPlace(const Eigen::Matrix<Scalar, Capacity, Capacity>& r, in
 /// rotation G_p of rows (p, p+1) (R ← G_p R); apply it to the columns p, p+1 of any companion
 /// matrix B (B ← B G_pᵀ: col_p ← c·col_p + s·col_{p+1}, col_{p+1} ← c·col_{p+1} − s·col_p) to
 /// keep, e.g., P = C R⁻¹ consistent (RotateColumns does exactly that).
-template <typename Scalar, int Capacity, typename OnRotation>
-void CholeskyDeleteInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int size, int k,
-                           OnRotation&& on_rotation) noexcept {
+template <typename Matrix, typename OnRotation>
+void CholeskyDeleteInPlace(Matrix&& r, int size, int k, OnRotation&& on_rotation) noexcept {
   using std::sqrt;
+  using Scalar = typename std::decay_t<Matrix>::Scalar;
   for (int col = k; col + 1 < size; ++col) r.col(col).head(col + 2) = r.col(col + 1).head(col + 2);
   // Columns k … size−2 are now upper Hessenberg; rotate rows (p, p+1) to clear r(p+1, p).
   for (int p = k; p + 1 < size; ++p) {
@@ -127,7 +131,7 @@ void CholeskyDeleteInPlace(Eigen::Matrix<Scalar, Capacity, Capacity>& r, int siz
 
 /// B ← B G_pᵀ on columns p, p+1 over the first `rows` rows (see CholeskyDeleteInPlace).
 template <typename Matrix, typename Scalar>
-void RotateColumns(Matrix& b, int rows, int p, Scalar c, Scalar s) noexcept {
+void RotateColumns(Matrix&& b, int rows, int p, Scalar c, Scalar s) noexcept {
   for (int i = 0; i < rows; ++i) {
     const Scalar x = b(i, p);
     const Scalar y = b(i, p + 1);

@@ -7,28 +7,37 @@
 ///   thrust = F_trim + U*_0
 ///
 /// computed as: Ũ = K z + k0 (the unconstrained minimiser −H⁻¹f through one precomputed map,
-/// with an a-priori error bound); if Ũ is inside the box by more than that bound, U* = Ũ;
-/// otherwise (double controllers) SolveBoxQpFromMinimiser on the QP whose minimiser is Ũ, with
-/// √(L/μ) times Ũ's error added to the reported bound, or — when that term would exceed half the
-/// tolerance, and always in float — f formed and SolveBoxQp (docs/solver.md §3a).
+/// with an a-priori error bound e); if Ũ is inside the box by more than e, U* = Ũ (the
+/// unconstrained path); otherwise SolveBoxQpFromMinimiser on the QP whose minimiser is Ũ, with
+/// √(L/μ) times Ũ's error added to the reported bound (the minimiser path), or f formed and
+/// SolveBoxQp, with the rounding of f over μ added to the bound (the linear-term path) — in
+/// double, whichever of the two added terms is smaller, the minimiser path when its term is at
+/// most half the tolerance; in float always the linear-term path (docs/solver.md §3a).
 ///
 /// Contract, for an onboard integrator:
 /// - No heap, no exceptions, bounded work (the solver's iteration caps); all memory is the
 ///   caller's Workspace (one per controller instance, nothing hidden in statics).
-/// - `thrust` is always finite and within the absolute input bounds [input_lower, input_upper].
-/// - kInvalidInput when a state, reference or preview entry is non-finite or larger in
-///   magnitude than kSignalLimit, or when the solver rejects the data: then `thrust` is the
-///   trim thrust F_trim (the equilibrium at the operating point) clamped to the bounds and, with a
-///   rate limit, to within the rate limit of the previous thrust; the warm start is forgotten.
+/// - `thrust` is always finite and within the absolute input bounds [input_lower, input_upper],
+///   whatever the inputs and whatever the Workspace holds.
+/// - kInvalidInput exactly when a state, reference or preview entry is non-finite or larger in
+///   magnitude than kSignalLimit (or the solver rejects the data): then `thrust` is the trim
+///   thrust F_trim (the equilibrium at the operating point) clamped to the bounds and, with a
+///   rate limit, to within the rate limit of the previous thrust; the warm start and the
+///   observer memory are forgotten.
 /// - Rate limits (when the spec gives [inputs].rate_limit Δ): the returned thrust satisfies
 ///   |F[k] − F[k−1]| ≤ Δ exactly, because stage 0 of the QP is boxed by F[k−1] ± Δ; stage j of
 ///   the plan is boxed by the reachable set F[k−1] ± (j+1)Δ (docs/solver.md, "Rate limits").
 ///   F[k−1] is the thrust this step returned last time (the trim after MpcReset()); a caller
-///   whose actuators did something else writes it into Workspace::previous_thrust.
+///   whose actuators did something else writes it into Workspace::previous_thrust. That value is
+///   sanitised before use: a non-finite entry is taken as the trim thrust, and every entry is
+///   clamped into the absolute bounds.
 /// - kMaxIterations: the solver hit a cap; `thrust` comes from the best feasible iterate and
 ///   StepInfo::optimality bounds its distance to the optimum. Safe to apply.
+/// - kSolvedInaccurate (double): the QP was solved, but at this input size the rounding of its
+///   data alone (K z + k0 or f) exceeds the tolerance; StepInfo::optimality includes it. Safe.
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
-///   solver's active set; MpcReset() forgets it.
+///   solver's active set; MpcReset() forgets it. A warm start that is not finite or beyond the
+///   solver's input limit (memory corruption, a caller's write) is not used: the solve is cold.
 /// - Offset-free controllers (Nd > 0) first run the generated steady-state Kalman filter,
 ///     x⁻ = A x̂ + B δu_prev + W_p w_prev + W_d d̂ + e,  ε = (x_measured − x_p) − x⁻,
 ///     x̂ = x⁻ + L_x ε,  d̂ = d̂ + L_d ε,
@@ -37,6 +46,8 @@
 ///   MpcReset() starts from x̂ = x_measured − x_p, d̂ = 0.
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
@@ -46,12 +57,45 @@
 
 namespace holdfast::runtime {
 
-/// Result of one controller step (the solver's counters and certified accuracy).
-using StepInfo = SolveInfo;
+/// Which way a step computed its thrust.
+enum class StepPath : std::uint8_t {
+  kInvalidInput,   ///< inputs rejected: the safe thrust
+  kUnconstrained,  ///< Ũ = K z + k0 inside the box by more than its error bound: no QP solve
+  kMinimiser,      ///< SolveBoxQpFromMinimiser on the QP defined by Ũ (f never formed)
+  kLinearTerm,     ///< f formed, SolveBoxQp
+};
+
+[[nodiscard]] constexpr const char* ToString(StepPath path) noexcept {
+  switch (path) {
+    case StepPath::kInvalidInput: return "invalid_input";
+    case StepPath::kUnconstrained: return "unconstrained";
+    case StepPath::kMinimiser: return "minimiser";
+    case StepPath::kLinearTerm: return "linear_term";
+  }
+  return "unknown";
+}
+
+/// Result of one controller step: the solver's counters and certified accuracy, and the path.
+struct StepInfo : SolveInfo {
+  StepPath path{StepPath::kInvalidInput};
+};
 
 /// Largest accepted magnitude of any state, reference or preview entry (model units). Beyond
 /// it the linear prediction is meaningless and float arithmetic could overflow.
 inline constexpr double kSignalLimit = 1e6;
+
+/// sizeof of MpcProblem<…>::Workspace for these sizes and sizeof(Scalar) (4 or 8), on every
+/// target and with any Eigen flags; the generator emits it and every generated header asserts it.
+constexpr std::size_t MpcWorkspaceBytes(int nx, int nu, int np, int n, int nd, std::size_t scalar_bytes) noexcept {
+  const auto padded = [](std::size_t bytes) { return (bytes < 1 ? 64 : (bytes + 63) / 64 * 64); };
+  const auto s = scalar_bytes;
+  const auto nz = static_cast<std::size_t>(nu) * static_cast<std::size_t>(n);
+  const auto nq = 2 * static_cast<std::size_t>(nx) + static_cast<std::size_t>(np) * static_cast<std::size_t>(n) +
+                  static_cast<std::size_t>(nd);
+  return BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 2 * padded(static_cast<std::size_t>(nu) * s) +
+         padded(static_cast<std::size_t>(nx) * s) + padded(static_cast<std::size_t>(nd) * s) +
+         padded(static_cast<std::size_t>(np) * s) + 64;
+}
 
 /// The constant data of a generated controller: views over its constexpr arrays (row-major,
 /// except the unconstrained map K, which is column-major).
@@ -64,28 +108,33 @@ struct MpcProblem {
   static constexpr int kHorizon = N;
   static constexpr int kNumEstimated = Nd;  ///< offset-free disturbance states (0: plain MPC)
   static constexpr int kNumDecisionVariables = Nu * N;
+  static constexpr int kNumParameters = 2 * Nx + Np * N + Nd;  ///< entries of z
   using StateVector = Eigen::Matrix<Scalar, Nx, 1>;
   using InputVector = Eigen::Matrix<Scalar, Nu, 1>;
   using PreviewMatrix = Eigen::Matrix<Scalar, Np, N>;  ///< column j: previewed disturbance at step j
   using DecisionVector = Eigen::Matrix<Scalar, Nu * N, 1>;
 
-  /// Caller-owned memory of one controller instance.
+  /// Caller-owned memory of one controller instance; its layout does not depend on Eigen's
+  /// vectorisation flags (box_qp_types.hpp), sizeof = MpcWorkspaceBytes(…).
   struct Workspace {
+    template <int Size>
+    using Vector = WorkVector<Scalar, Size>;
     BoxQpWorkspace<Scalar, Nu * N> solver;
-    DecisionVector linear;         ///< f of the last step that formed it (see MpcStep)
-    DecisionVector solution;       ///< U* of the last step
-    DecisionVector warm_start;     ///< shifted previous solution
-    DecisionVector lower, upper;   ///< the bounds of the last step's QP (deviation from trim)
-    Eigen::Matrix<Scalar, 2 * Nx + Np * N + Nd, 1> parameters;  ///< z of the unconstrained map
-    DecisionVector unconstrained;  ///< K z + k0 of the last step
-    bool has_solution = false;     ///< whether `solution` may seed the next step
-    InputVector previous_thrust = InputVector::Zero();  ///< F[k−1], absolute (rate limits)
-    bool has_previous_thrust = false;                   ///< false: F[k−1] = F_trim
+    alignas(64) Vector<Nu * N> linear;         ///< f of the last step that formed it (see MpcStep)
+    alignas(64) Vector<Nu * N> solution;       ///< U* of the last step
+    alignas(64) Vector<Nu * N> warm_start;     ///< shifted previous solution
+    alignas(64) Vector<Nu * N> lower;          ///< the bounds of the last step's QP (deviation from trim)
+    alignas(64) Vector<Nu * N> upper;
+    alignas(64) Vector<kNumParameters> parameters;  ///< z of the unconstrained map
+    alignas(64) Vector<Nu * N> unconstrained;  ///< K z + k0 of the last step
+    alignas(64) Vector<Nu> previous_thrust = Vector<Nu>::Zero();  ///< F[k−1], absolute (rate limits)
     // Offset-free state (unused when Nd = 0).
-    StateVector state_estimate = StateVector::Zero();                                    ///< x̂ − x_p
-    Eigen::Matrix<Scalar, Nd, 1> disturbance_estimate = Eigen::Matrix<Scalar, Nd, 1>::Zero();  ///< d̂
-    InputVector previous_input = InputVector::Zero();                                   ///< δu of the last step
-    Eigen::Matrix<Scalar, Np, 1> previous_preview = Eigen::Matrix<Scalar, Np, 1>::Zero();  ///< w of the last step
+    alignas(64) Vector<Nx> state_estimate = Vector<Nx>::Zero();         ///< x̂ − x_p
+    alignas(64) Vector<Nd> disturbance_estimate = Vector<Nd>::Zero();   ///< d̂
+    alignas(64) Vector<Nu> previous_input = Vector<Nu>::Zero();         ///< δu of the last step
+    alignas(64) Vector<Np> previous_preview = Vector<Np>::Zero();       ///< w of the last step
+    alignas(64) bool has_solution = false;  ///< whether `solution` may seed the next step
+    bool has_previous_thrust = false;       ///< false: F[k−1] = F_trim
     bool has_estimate = false;
   };
 
@@ -103,10 +152,13 @@ struct MpcProblem {
   const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
   const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
   // The unconstrained minimiser as one map (generator/include/holdfast/gen/unconstrained.hpp).
-  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × (2 Nx + Np·N + Nd)), column-major
+  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × kNumParameters), column-major
   const Scalar* unconstrained_constant = nullptr;     ///< k0 (Nu·N)
-  const Scalar* unconstrained_column_error = nullptr; ///< c_j (2 Nx + Np·N + Nd)
+  const Scalar* unconstrained_column_error = nullptr; ///< c_j (kNumParameters)
   Scalar unconstrained_constant_error = Scalar(0);    ///< c_0
+  // The rounding of f as computed by the step: |fl(f)_i − f_i| ≤ Σ_j d_j |z_j| + d_0.
+  const Scalar* linear_term_column_error = nullptr;   ///< d_j (kNumParameters)
+  Scalar linear_term_constant_error = Scalar(0);      ///< d_0
   // Offset-free data (nullptr when Nd = 0).
   const Scalar* disturbance_map = nullptr;   ///< Fd (Nu·N × Nd)
   const Scalar* observer_state = nullptr;    ///< A (Nx × Nx)
@@ -118,6 +170,7 @@ struct MpcProblem {
   const Scalar* observer_disturbance_gain = nullptr;  ///< L_d (Nd × Nx)
   Scalar eigenvalue_min = Scalar(0);         ///< lower bound on λ_min(H)
   Scalar eigenvalue_max = Scalar(0);         ///< upper bound on λ_max(H)
+  Scalar hessian_norm = Scalar(0);           ///< ‖H‖∞ (an upper bound)
   int max_newton_iterations = 0;
   int max_gradient_iterations = 0;
   Scalar tolerance = Scalar(0);              ///< bound on ‖U − U*‖₂ [input units]
@@ -127,20 +180,35 @@ namespace detail {
 
 template <typename Derived>
 bool WithinSignalLimit(const Eigen::MatrixBase<Derived>& v) noexcept {
+  bool ok = true;
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     const double value = static_cast<double>(v.coeff(i));
-    // Written so that NaN fails the test.
-    if (!(value >= -kSignalLimit && value <= kSignalLimit)) return false;
+    ok &= value >= -kSignalLimit && value <= kSignalLimit;  // false for NaN
   }
-  return true;
+  return ok;
 }
 
+/// Clamp into [low, high] (low ≤ high), written so that NaN becomes `low`.
 template <typename Scalar>
 Scalar Clamp(Scalar value, Scalar low, Scalar high) noexcept {
-  return value < low ? low : (value > high ? high : value);
+  return !(value >= low) ? low : (value > high ? high : value);
 }
 
-/// Bounds of the thrust at stage `stage` (0-based) relative to the previous thrust.
+/// Makes Workspace::previous_thrust usable as F[k−1] (rate-limited controllers): the trim after
+/// MpcReset() or for a non-finite entry, every entry clamped into the absolute bounds.
+template <typename Problem>
+void SanitisePreviousThrust(const Problem& p, typename Problem::Workspace& w) noexcept {
+  using Scalar = typename Problem::Scalar;
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    const Scalar previous = w.previous_thrust(i);
+    const bool usable = w.has_previous_thrust && std::abs(previous) <= std::numeric_limits<Scalar>::max();
+    w.previous_thrust(i) = Clamp(usable ? previous : p.trim_input[i], p.input_lower[i], p.input_upper[i]);
+  }
+  w.has_previous_thrust = true;
+}
+
+/// Bounds of the thrust at stage `stage` (0-based): the absolute bounds, intersected with the
+/// reachable set F[k−1] ± (stage + 1)Δ under a rate limit (F[k−1] sanitised, so low ≤ high).
 template <typename Problem>
 void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, int stage,
                  typename Problem::Scalar& low, typename Problem::Scalar& high) noexcept {
@@ -148,10 +216,26 @@ void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, 
   low = p.input_lower[i];
   high = p.input_upper[i];
   if (p.rate_limit != nullptr) {
-    const Scalar previous = w.has_previous_thrust ? w.previous_thrust(i) : p.trim_input[i];
+    const Scalar previous = w.previous_thrust(i);
     const Scalar reach = Scalar(stage + 1) * p.rate_limit[i];
     if (previous - reach > low) low = previous - reach;
     if (previous + reach < high) high = previous + reach;
+  }
+}
+
+/// thrust_i = F_trim,i + U_i within the stage-0 bounds and, last, within the absolute bounds
+/// (F_trim + lb can round one ulp past a bound; a NaN, impossible unless memory is corrupt,
+/// becomes the trim thrust).
+template <typename Problem, typename Solution>
+void ThrustFromSolution(const Problem& p, const typename Problem::Workspace& w, const Solution& solution,
+                        typename Problem::InputVector& thrust) noexcept {
+  using Scalar = typename Problem::Scalar;
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    Scalar low, high;
+    StageBounds(p, w, i, 0, low, high);
+    const Scalar trim = p.trim_input[i];
+    const Scalar value = trim + solution(i);
+    thrust(i) = Clamp(Clamp(value == value ? value : trim, low, high), p.input_lower[i], p.input_upper[i]);
   }
 }
 
@@ -159,14 +243,8 @@ void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, 
 template <typename Problem>
 void FinishStep(const Problem& p, typename Problem::Workspace& w, const typename Problem::PreviewMatrix& preview,
                 typename Problem::InputVector& thrust) noexcept {
-  using Scalar = typename Problem::Scalar;
   w.has_solution = true;
-  for (int i = 0; i < Problem::kNumInputs; ++i) {
-    // Clamp: F_trim + lb can round one ulp past the absolute (or rate) bound.
-    Scalar low, high;
-    StageBounds(p, w, i, 0, low, high);
-    thrust(i) = Clamp(p.trim_input[i] + w.solution(i), low, high);
-  }
+  ThrustFromSolution(p, w, w.solution, thrust);
   w.previous_thrust = thrust;
   w.has_previous_thrust = true;
   if constexpr (Problem::kNumEstimated > 0) {
@@ -175,23 +253,19 @@ void FinishStep(const Problem& p, typename Problem::Workspace& w, const typename
   }
 }
 
-template <typename Scalar>
-Scalar SqrtOf(Scalar value) noexcept {
-  using std::sqrt;
-  return sqrt(value);
-}
-
 template <typename Problem>
 void SafeThrust(const Problem& p, typename Problem::Workspace& w, typename Problem::InputVector& thrust) noexcept {
-  for (int i = 0; i < Problem::kNumInputs; ++i) {
-    typename Problem::Scalar low, high;
-    StageBounds(p, w, i, 0, low, high);
-    thrust(i) = Clamp(p.trim_input[i], low, high);
-  }
+  ThrustFromSolution(p, w, Problem::InputVector::Zero(), thrust);
   w.previous_thrust = thrust;
   w.has_previous_thrust = true;
   w.has_solution = false;
   w.has_estimate = false;
+}
+
+template <typename Scalar>
+Scalar SqrtOf(Scalar value) noexcept {
+  using std::sqrt;
+  return sqrt(value);
 }
 
 }  // namespace detail
@@ -214,17 +288,22 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
                                typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
   using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
   constexpr int Nz = Problem::kNumDecisionVariables;
+  constexpr int Nq = Problem::kNumParameters;
   constexpr int kRowMajor = Eigen::RowMajor;
   using StateVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, 1>>;
   using DecisionMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>>;
-  using DecisionVector = typename Problem::DecisionVector;
+  using ParameterVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nq, 1>>;
+  // Outward rounding of the bound terms (a few ulps), so a converged step never reports more
+  // than the tolerance.
+  constexpr Scalar kOutward = Scalar(1) + Scalar(8) * std::numeric_limits<Scalar>::epsilon();
 
+  if (p.rate_limit != nullptr) detail::SanitisePreviousThrust(p, w);
+  StepInfo info;
+  info.optimality = std::numeric_limits<double>::infinity();
   if (!detail::WithinSignalLimit(x_measured) || !detail::WithinSignalLimit(x_reference) ||
       !detail::WithinSignalLimit(preview)) {
     detail::SafeThrust(p, w, thrust);
-    StepInfo info;
     info.status = SolveStatus::kInvalidInput;
-    info.optimality = std::numeric_limits<double>::infinity();
     return info;
   }
 
@@ -266,36 +345,35 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       for (int i = 0; i < Nu; ++i) {
         Scalar low, high;
         detail::StageBounds(p, w, i, j, low, high);
-        // Both intervals contain F[k−1] (it was returned within the bounds), so low ≤ high.
         w.lower(j * Nu + i) = low - p.trim_input[i];
         w.upper(j * Nu + i) = high - p.trim_input[i];
       }
     }
   }
 
+  // z = [x − x_p; x_ref − x_p; vec(preview); d̂], the parameters of both maps.
+  w.parameters.template head<Nx>() = deviation;
+  w.parameters.template segment<Nx>(Nx) = x_reference - x_p;
+  if constexpr (Np > 0) {
+    w.parameters.template segment<Np * N>(2 * Nx) = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>(preview.data());
+  }
+  if constexpr (Nd > 0) w.parameters.template tail<Nd>() = w.disturbance_estimate;
+
   // Common case first: the unconstrained minimiser from one precomputed map, certified a priori
   // (unconstrained.hpp). If it sits inside the box by more than its rounding bound, it is the
   // QP's solution and neither f, H nor the solver are needed.
-  Scalar minimiser_error = std::numeric_limits<Scalar>::infinity();  // bound on ‖K z + k0 − U_unc‖₂
-  if (p.unconstrained_map != nullptr) {
-    constexpr int Nq = 2 * Nx + Np * N + Nd;
-    using ParameterVectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nq, 1>>;
-    w.parameters.template head<Nx>() = deviation;
-    w.parameters.template segment<Nx>(Nx) = x_reference - x_p;
-    if constexpr (Np > 0) {
-      w.parameters.template segment<Np * N>(2 * Nx) = Eigen::Map<const Eigen::Matrix<Scalar, Np * N, 1>>(preview.data());
-    }
-    if constexpr (Nd > 0) w.parameters.template tail<Nd>() = w.disturbance_estimate;
-    // K z + k0 column by column, skipping the exact zeros of z (a zero reference and the channels
-    // nobody previews are common): the product is bound by reading K, so each skipped column
-    // saves its share. Every entry is summed k0, j = 0, 1, 2, … whatever the SIMD width; the
-    // error bound below holds for any order, and skipped terms are exact zeros.
-    int nonzero[Nq];
-    int count = 0;
-    for (int j = 0; j < Nq; ++j) {
-      nonzero[count] = j;
-      count += w.parameters(j) != Scalar(0) ? 1 : 0;
-    }
+  //
+  // K z + k0 column by column, skipping the exact zeros of z (a zero reference and the channels
+  // nobody previews are common): the product is bound by reading K, so each skipped column
+  // saves its share. Every entry is summed k0, j = 0, 1, 2, … whatever the SIMD width; the
+  // error bound below holds for any order, and skipped terms are exact zeros.
+  int nonzero[Nq];
+  int count = 0;
+  for (int j = 0; j < Nq; ++j) {
+    nonzero[count] = j;
+    count += w.parameters(j) != Scalar(0) ? 1 : 0;
+  }
+  {
     const auto column = [&](int q) { return p.unconstrained_map + static_cast<std::ptrdiff_t>(nonzero[q]) * Nz; };
     Scalar* const u = w.unconstrained.data();
     for (int i = 0; i < Nz; ++i) u[i] = p.unconstrained_constant[i];
@@ -314,9 +392,12 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       const Scalar zq = w.parameters(nonzero[q]);
       for (int i = 0; i < Nz; ++i) u[i] += zq * kq[i];
     }
-    const Scalar error =
-        ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
-    minimiser_error = error * detail::SqrtOf(Scalar(Nz));
+  }
+  // e ≥ |Ũ_i − U_unc,i| for every i, so ‖Ũ − U_unc‖₂ ≤ √Nz·e.
+  const Scalar error =
+      ParameterVectorMap(p.unconstrained_column_error).dot(w.parameters.cwiseAbs()) + p.unconstrained_constant_error;
+  const Scalar minimiser_error = error * detail::SqrtOf(Scalar(Nz));
+  {
     bool interior = minimiser_error <= p.tolerance;
     for (int i = 0; i < Nz && interior; ++i) {
       // Written so that NaN fails the test.
@@ -324,55 +405,85 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     }
     if (interior) {
       w.solution = w.unconstrained;
-      StepInfo info;
       info.status = SolveStatus::kConverged;
       info.optimality = static_cast<double>(minimiser_error);
+      info.path = StepPath::kUnconstrained;
       detail::FinishStep(p, w, preview, thrust);
       return info;
     }
   }
 
-  const DecisionVector* warm = nullptr;
+  // The constrained step. A warm start that is not finite or beyond the solver's input limit is
+  // not used (memory corruption or a caller's write): the solve is then cold.
+  const BoxQpData<Scalar, Nz> data =
+      MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max, p.hessian_norm);
+  BoxQpSettings<Scalar> settings;
+  settings.max_newton_iterations = p.max_newton_iterations;
+  settings.max_gradient_iterations = p.max_gradient_iterations;
+  WarmStart<Scalar, Nz> warm;
   if (w.has_solution) {
     w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
     w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
-    warm = &w.warm_start;
+    if (detail::WithinLimit<Scalar, Nz>(w.warm_start.data(), settings.input_limit)) warm = WarmStart<Scalar, Nz>(w.warm_start);
   }
-  const BoxQpData<Scalar, Nz> data =
-      MakeBoxQpData<Scalar, Nz>(p.hessian, p.hessian_inverse, p.eigenvalue_min, p.eigenvalue_max);
-  BoxQpSettings<Scalar> settings;
-  settings.tolerance = p.tolerance;
-  settings.max_newton_iterations = p.max_newton_iterations;
-  settings.max_gradient_iterations = p.max_gradient_iterations;
-
-  // The constrained step, without forming f: the solver takes the QP whose unconstrained
-  // minimiser is exactly Ũ = K z + k0 (f̃ = −HŨ). Its solution is within √(L/μ)·‖Ũ − U_unc‖₂
-  // of the real one (the H-norm projection onto the box is non-expansive, docs/solver.md §3a),
-  // so the solver works to the tolerance minus that and the step reports the sum (both rounded
-  // outwards by a few ulps). Only when the a-priori error is too large for that (huge states) or
-  // Ũ is beyond the solver's input limit is f formed. Double only: the generator's error bound
-  // for K is against the double data, and a float controller stores H and F rounded to float.
-  if constexpr (sizeof(Scalar) >= sizeof(double)) {
-    constexpr Scalar kOutward = Scalar(1) + Scalar(8) * std::numeric_limits<Scalar>::epsilon();
-    const Scalar perturbation = detail::SqrtOf(p.eigenvalue_max / p.eigenvalue_min) * minimiser_error * kOutward;
-    if (perturbation <= Scalar(0.5) * p.tolerance) {  // false for NaN and +inf
-      settings.tolerance = (p.tolerance - perturbation) / kOutward;
-      StepInfo info = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm, settings,
-                                                          w.solver, w.solution);
-      settings.tolerance = p.tolerance;
-      if (info.status != SolveStatus::kInvalidInput) {
-        info.optimality += static_cast<double>(perturbation);
-        detail::FinishStep(p, w, preview, thrust);
-        return info;
-      }
+  // The two ways to solve, and what each adds to the solver's bound (rounded outwards):
+  //   minimiser: the QP whose minimiser is exactly Ũ, within √(L/μ)·‖Ũ − U_unc‖₂ of the real one
+  //     (the H-norm projection onto the box is non-expansive, docs/solver.md §3a);
+  //   linear term: the QP with f = fl(F z + f0), within ‖fl(f) − f‖₂/μ ≤ √Nz(Σ d_j|z_j| + d_0)/μ.
+  // Both are measured against the emitted double data; a float controller stores it rounded,
+  // so in float neither term is rigorous (float bounds are estimates) and f is always formed.
+  // The solver's certificate carries its own rounding term (box_qp.hpp), which grows with the
+  // operand of its mat-vec: U − Ũ on the minimiser path (so with |Ũ|), U alone on the other.
+  // The path is chosen on these a-priori totals: the minimiser path (the faster) whenever its
+  // total leaves room for the solver, else the smaller total.
+  const Scalar minimiser_term = detail::SqrtOf(p.eigenvalue_max / p.eigenvalue_min) * minimiser_error * kOutward;
+  Scalar linear_term_term = Scalar(0);
+  bool use_minimiser = false;
+  if constexpr (detail::kRigorousBound<Scalar>) {
+    const Scalar f_error =
+        ParameterVectorMap(p.linear_term_column_error).dot(w.parameters.cwiseAbs()) + p.linear_term_constant_error;
+    linear_term_term = detail::SqrtOf(Scalar(Nz)) * f_error / p.eigenvalue_min * kOutward;
+    const detail::RoundingAllowance<Scalar, Nz> allowance = detail::MakeRoundingAllowance<Scalar, Nz>(data);
+    const Scalar box_norm = w.lower.cwiseAbs().cwiseMax(w.upper.cwiseAbs()).norm();
+    const Scalar solver_rounding = allowance.per_unit * allowance.hessian_norm * box_norm;
+    const Scalar minimiser_total = minimiser_term + solver_rounding +
+                                   allowance.per_unit * allowance.hessian_norm * w.unconstrained.norm();
+    const Scalar linear_term_total = linear_term_term + solver_rounding;
+    use_minimiser = minimiser_total <= Scalar(0.9) * p.tolerance || minimiser_total <= linear_term_total;
+  }
+  // The solver works to the tolerance minus the added term, or to half of it when the term
+  // alone takes more than half (the step then cannot certify its tolerance: kSolvedInaccurate).
+  Scalar added = Scalar(0);
+  const auto take = [&](Scalar term) {
+    added = term;
+    settings.tolerance = term <= Scalar(0.5) * p.tolerance ? (p.tolerance - term) / kOutward : Scalar(0.5) * p.tolerance;
+  };
+  const auto finish = [&](const SolveInfo& solve, StepPath path) {
+    static_cast<SolveInfo&>(info) = solve;
+    info.path = path;
+    info.optimality += static_cast<double>(added);
+    if (info.status == SolveStatus::kConverged && !(info.optimality <= static_cast<double>(p.tolerance))) {
+      info.status = SolveStatus::kSolvedInaccurate;
     }
+    detail::FinishStep(p, w, preview, thrust);
+  };
+  if (use_minimiser) {
+    take(minimiser_term);
+    const SolveInfo solve = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm,
+                                                                settings, w.solver, w.solution);
+    if (solve.status != SolveStatus::kInvalidInput) {
+      finish(solve, StepPath::kMinimiser);
+      return info;
+    }
+    // Ũ beyond the solver's input limit: form f.
   }
+  take(linear_term_term);
 
   {
     // f row by row: one pass over the three row-major maps (fixed-size dot products), instead of
     // three general row-major gemvs (measured ≈ 2× slower on these shapes).
     using StateRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nx>>;
-    const typename Problem::StateVector reference_deviation = x_reference - x_p;
+    const auto reference_deviation = w.parameters.template segment<Nx>(Nx);
     for (int i = 0; i < Nz; ++i) {
       Scalar value = StateRow(p.state_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(deviation.transpose());
       value += StateRow(p.reference_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(reference_deviation.transpose());
@@ -389,16 +500,21 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     using DisturbanceMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
     w.linear.noalias() += DisturbanceMap(p.disturbance_map) * w.disturbance_estimate;
   }
-  // The fast path's K z + k0 is −M f up to rounding: the solver starts from it instead of
-  // spending a mat-vec on −M f (its certificates use f itself, so nothing depends on which).
-  const DecisionVector* unconstrained = p.unconstrained_map != nullptr ? &w.unconstrained : nullptr;
-  const StepInfo info = SolveBoxQp<Scalar, Nz>(data, w.linear, w.lower, w.upper, warm, settings, w.solver,
-                                               w.solution, unconstrained);
-  if (info.status == SolveStatus::kInvalidInput) {
+  // Ũ is −M f up to its error: the solver starts from it instead of spending a mat-vec on −M f,
+  // but only when that error is small against the tolerance (its certificates use f itself, so a
+  // poor seed costs iterations, never accuracy; a seed off by more than the tolerance sends
+  // Phase 2's result into Phase 3).
+  const MinimiserSeed<Scalar, Nz> seed =
+      minimiser_term <= settings.tolerance ? MinimiserSeed<Scalar, Nz>(w.unconstrained) : MinimiserSeed<Scalar, Nz>();
+  const SolveInfo solve =
+      SolveBoxQp<Scalar, Nz>(data, w.linear, w.lower, w.upper, warm, settings, w.solver, w.solution, seed);
+  if (solve.status == SolveStatus::kInvalidInput) {
     detail::SafeThrust(p, w, thrust);
+    info.status = SolveStatus::kInvalidInput;
+    info.path = StepPath::kInvalidInput;
     return info;
   }
-  detail::FinishStep(p, w, preview, thrust);
+  finish(solve, StepPath::kLinearTerm);
   return info;
 }
 

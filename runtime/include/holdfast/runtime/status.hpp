@@ -1,18 +1,23 @@
 #pragma once
 /// @file
-/// Outcome of one onboard solve: a status value (never an exception) and the solver's counters.
+/// Outcome of one onboard solve or controller step: a status value (never an exception) and the
+/// solver's counters.
 
 #include <cstdint>
 
 namespace holdfast::runtime {
 
-/// What a solve returned. The output vector is within [lb, ub] and finite in every case.
+/// What a solve or a step returned. The output is within its bounds and finite in every case.
 enum class SolveStatus : std::uint8_t {
-  kConverged,      ///< error bound ‖U − U*‖₂ ≤ settings.tolerance (see SolveInfo::optimality)
-  kMaxIterations,  ///< an iteration cap was hit; output is the feasible iterate with the smallest
-                   ///< error bound seen, safe to apply; SolveInfo::optimality bounds its error
-  kInvalidInput,   ///< non-finite or too large input, lb > ub, or invalid data/settings;
-                   ///< output is the documented safe value (box projection of 0)
+  kConverged,         ///< certified error bound (SolveInfo::optimality) ≤ the tolerance
+  kMaxIterations,     ///< an iteration cap was hit; output is the feasible iterate with the smallest
+                      ///< bound seen, safe to apply; SolveInfo::optimality bounds its error
+  kInvalidInput,      ///< non-finite or too large input, lb > ub, or invalid data/settings;
+                      ///< output is the documented safe value
+  kSolvedInaccurate,  ///< solved as far as the arithmetic can certify, but the rounding at this input
+                      ///< size (of the gradient in the solver, of the data K z + k0 or f in a step)
+                      ///< alone keeps the bound above the tolerance; SolveInfo::optimality includes
+                      ///< it and bounds the error; safe to apply (double only)
 };
 
 /// Short name for logs (no std::string, no allocation).
@@ -21,6 +26,7 @@ enum class SolveStatus : std::uint8_t {
     case SolveStatus::kConverged: return "converged";
     case SolveStatus::kMaxIterations: return "max_iterations";
     case SolveStatus::kInvalidInput: return "invalid_input";
+    case SolveStatus::kSolvedInaccurate: return "solved_inaccurate";
   }
   return "unknown";
 }
@@ -28,10 +34,16 @@ enum class SolveStatus : std::uint8_t {
 /// Counters and the certified accuracy of one solve.
 struct SolveInfo {
   SolveStatus status{SolveStatus::kInvalidInput};
-  int newton_iterations{0};    ///< equality-QP (face) solves, all phases; 0 when Phase 1 finished
+  /// Dual active-set iterations (Phase 2): each adds or drops one bound; capped by
+  /// BoxQpSettings::max_newton_iterations. 0 when Phase 1 or the warm face finished.
+  int newton_iterations{0};
+  /// Equality-QP solves on a face: Phase 1 refinements, the warm start's face, the face after a
+  /// Phase 2 cap, and Phase 3's attempts (each bounded on its own, docs/solver.md §5).
+  int face_solves{0};
   int gradient_iterations{0};  ///< fast-gradient iterations (Phase 3)
-  /// Computed bound on ‖U − U*‖₂ in input units (here newtons), rigorous up to the rounding of
-  /// the gradient HU + f (docs/solver.md §2). +infinity on kInvalidInput.
+  /// Bound on ‖U − U*‖₂ in input units (here newtons) at the returned point: in double rigorous
+  /// for the stored data, including the rounding of the computations (docs/solver.md §2); in
+  /// float an estimate that leaves the rounding of the gradient out. +infinity on kInvalidInput.
   double optimality{0.0};
 };
 

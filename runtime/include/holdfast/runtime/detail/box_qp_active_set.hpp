@@ -1,0 +1,296 @@
+#pragma once
+/// @file
+/// Phase 2 of the box-QP solver (box_qp.hpp): the dual active-set method of Goldfarb & Idnani,
+/// specialised to box constraints and written in the metric of M = H⁻¹. Every iterate is the
+/// exact optimum of the QP restricted to the bounds of the working set A,
+///
+///   U = U_unc + M_{:,A} w_A,   U_A = b_A,   w_A = M_AA⁻¹ (b_A − U_unc,A) = g_A,
+///
+/// with every multiplier of the right sign (the sign −side, box_qp_types.hpp). An iteration adds
+/// the free bound with the largest dual gain violation²/s_j (s_j its Schur complement), or, when
+/// an active multiplier reaches zero on the way, drops that bound (a partial step) and keeps
+/// going towards the same bound. The dual objective increases, so no set repeats (in exact
+/// arithmetic). The factor R of M_AA, T = R⁻¹ and P = M_{:,A} R⁻¹ are updated, never recomputed:
+/// per iteration two gemvs (T r, P r), ≈ a²/2 + a·Nz multiply-adds, plus O(a·Nz) for a drop.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "holdfast/runtime/box_qp_types.hpp"
+#include "holdfast/runtime/dense_cholesky.hpp"
+#include "holdfast/runtime/detail/box_qp_certificate.hpp"
+#include "holdfast/runtime/status.hpp"
+
+namespace holdfast::runtime::detail {
+
+enum class PhaseResult : std::uint8_t {
+  kCertified,     ///< the phase's point is final: it meets the tolerance, or its rounding dominates
+  kNotCertified,  ///< it ended (optimal in its arithmetic, or a breakdown) above the tolerance
+  kCapped,        ///< its iteration budget ran out
+};
+
+template <typename Scalar, int Nz>
+Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept;
+template <typename Scalar, int Nz>
+void AppendActive(int j, Scalar schur, Scalar inverse_d, Scalar sign, BoxQpWorkspace<Scalar, Nz>& w) noexcept;
+template <typename Scalar, int Nz>
+void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept;
+
+/// Phase 2 from the empty working set (U = U_unc in workspace.unconstrained) with at most
+/// `max_iterations` adds and drops. Ends with the point's active variables put back on their
+/// bounds, the projection onto the box in workspace.face_solution and its certificate (also
+/// after a cap or a breakdown: Phase 3 then starts from a known bound).
+template <typename Scalar, int Nz>
+PhaseResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const RoundingAllowance<Scalar, Nz>& allowance,
+                             const LinearTerm<Scalar, Nz>& f, const ConstView<Scalar, Nz>& lb,
+                             const ConstView<Scalar, Nz>& ub, Scalar tolerance, int max_iterations,
+                             BoxQpWorkspace<Scalar, Nz>& w, SolveInfo& info) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const Scalar pivot_floor = Scalar(64) * eps;  // a Schur complement below pivot_floor·M_jj: dependent
+  const auto bound_of = [&](int i) -> Scalar { return w.side[i] < 0 ? lb(i) : ub(i); };
+  const auto rounding_floor = [&](int i) -> Scalar {
+    return Scalar(16) * eps * (Scalar(1) + (std::abs(lb(i)) > std::abs(ub(i)) ? std::abs(lb(i)) : std::abs(ub(i))));
+  };
+  for (int i = 0; i < Nz; ++i) w.side[i] = kFree;
+  w.num_active = 0;
+  w.schur_diagonal = data.inverse_hessian.diagonal();
+  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
+  w.face_solution = w.unconstrained;
+
+  int iterations = 0;
+  bool capped = false;
+  int pending = -1;           // the bound being added, possibly over several partial steps
+  Scalar pending_weight = 0;  // its multiplier so far
+  std::int8_t pending_side = kFree;
+  for (;;) {
+    if (iterations >= max_iterations) {
+      capped = true;
+      break;
+    }
+    if (pending < 0) {
+      // The free bound whose full step raises the dual objective most, violation² / Schur
+      // complement (a steepest-edge choice: far fewer drops than "most violated"). Violations
+      // below the rounding floor count as satisfied; active (and skipped) bounds have an
+      // infinite floor, so the scan is one branch-free (vectorised) pass, then a max and a search
+      // for its first occurrence (a max is exact in any order: the choice does not depend on the
+      // SIMD width).
+      const Scalar tiny = std::numeric_limits<Scalar>::min();
+      const Scalar* const x = w.face_solution.data();
+      Scalar* const score = w.score.data();
+      for (int i = 0; i < Nz; ++i) {
+        const Scalar below = lb(i) - x[i];
+        const Scalar above = x[i] - ub(i);
+        const Scalar violation = below > above ? below : above;
+        const Scalar schur_i = w.schur_diagonal(i) > tiny ? w.schur_diagonal(i) : tiny;
+        const Scalar gain = violation * violation / schur_i;
+        score[i] = violation > w.violation_floor(i) ? gain : Scalar(0);
+      }
+      const Scalar best_score = w.score.maxCoeff();
+      if (!(best_score > Scalar(0))) break;  // primal feasible: optimal
+      int first = Nz;  // the smallest index of the maximum: a branch-free min-reduction
+      for (int i = 0; i < Nz; ++i) {
+        const int candidate = score[i] == best_score ? i : Nz;
+        first = candidate < first ? candidate : first;
+      }
+      if (first >= Nz) break;
+      pending = first;
+      pending_side = lb(pending) - x[pending] > x[pending] - ub(pending) ? std::int8_t{kAtLower} : std::int8_t{kAtUpper};
+      pending_weight = Scalar(0);
+    }
+    const int j = pending;
+    const Scalar target = pending_side < 0 ? lb(j) : ub(j);
+    const Scalar schur = PrepareColumn<Scalar, Nz>(data, j, w);
+    if (!(schur > pivot_floor * data.inverse_hessian(j, j))) {
+      // Numerically dependent on the working set. Before any partial step towards it, skip this
+      // candidate for the rest of the phase (the final certificate says whether that mattered);
+      // after partial steps, U already carries part of its multiplier: end the phase.
+      if (pending_weight != Scalar(0)) break;
+      w.violation_floor(j) = std::numeric_limits<Scalar>::infinity();
+      pending = -1;
+      continue;  // no iteration spent: the skip costs one PrepareColumn, and it happens once per bound
+    }
+    const Scalar inverse_d = Scalar(1) / std::sqrt(schur);  // early: off the critical path
+    // A unit change of w_j moves U by s (workspace.step) and U_j by the Schur complement; w_j
+    // moves in the direction of its required sign.
+    const Scalar sign_j = pending_side < 0 ? Scalar(1) : Scalar(-1);
+    const Scalar full = (target - w.face_solution(j)) * sign_j / schur;  // ≥ 0
+    Scalar tau = full > Scalar(0) ? full : Scalar(0);
+    int blocking = -1;
+    // Usually no multiplier reaches 0 before the full step: test that first, in one branch-free
+    // (vectorised) pass, and search for the blocking one only if there is one.
+    int blocked = 0;
+    {
+      const Scalar* const sign = w.multiplier_sign.data();
+      const Scalar* const multiplier = w.multipliers.data();
+      const Scalar* const direction = w.direction.data();
+      for (int p = 0; p < w.num_active; ++p) {
+        const Scalar lambda = sign[p] * multiplier[p];
+        const Scalar rate = -sign[p] * direction[p] * sign_j;  // dλ_p/dτ
+        const Scalar lambda_plus = lambda > Scalar(0) ? lambda : Scalar(0);
+        blocked |= static_cast<int>((rate < Scalar(0)) & (lambda_plus < tau * -rate));
+      }
+    }
+    for (int p = 0; blocked != 0 && p < w.num_active; ++p) {
+      const Scalar sign = w.multiplier_sign(p);
+      if (sign == Scalar(0)) continue;  // fixed variable: no sign condition
+      const Scalar lambda = sign * w.multipliers(p);
+      const Scalar rate = -sign * w.direction(p) * sign_j;
+      // λ_p reaches 0 at λ_p / −rate; compare without dividing (divide only on a new minimum).
+      const Scalar lambda_plus = lambda > Scalar(0) ? lambda : Scalar(0);
+      if (rate < Scalar(0) && lambda_plus < tau * -rate) {
+        tau = lambda_plus / -rate;
+        blocking = p;
+      }
+    }
+    ++iterations;
+    ++info.newton_iterations;
+    const Scalar delta = sign_j * tau;
+    w.face_solution += delta * w.step;
+    w.multipliers.head(w.num_active) -= delta * w.direction.head(w.num_active);
+    pending_weight += delta;
+    if (blocking < 0) {
+      w.multipliers(w.num_active) = pending_weight;
+      AppendActive<Scalar, Nz>(j, schur, inverse_d, MultiplierSign(pending_side, lb(j), ub(j)), w);
+      w.side[j] = pending_side;
+      w.face_solution(j) = target;
+      pending = -1;
+    } else {
+      const int i = w.active_index[blocking];
+      w.face_solution(i) = bound_of(i);
+      DropActive<Scalar, Nz>(blocking, w);
+      w.violation_floor(i) = rounding_floor(i);  // free again: a candidate
+    }
+  }
+  // The steps move U_A by rounding errors only: put the active variables back on their bounds.
+  for (int p = 0; p < w.num_active; ++p) {
+    const int i = w.active_index[p];
+    w.face_solution(i) = bound_of(i);
+  }
+  // Certify the projection (free variables can sit a rounding error outside the box; after a cap
+  // the projection is the best guess this phase has).
+  w.face_solution = w.face_solution.cwiseMax(lb).cwiseMin(ub);
+  if (!w.face_solution.allFinite()) return PhaseResult::kNotCertified;
+  const Certificate<Scalar> c =
+      Certify<Scalar, Nz>(data, allowance, f, w.face_solution, lb, ub, tolerance, w.face_gradient, w);
+  ConsiderBest<Scalar, Nz>(w.face_solution, c, w);
+  if (c.Final(tolerance)) return PhaseResult::kCertified;
+  return capped ? PhaseResult::kCapped : PhaseResult::kNotCertified;
+}
+
+/// For a candidate bound j: r = R⁻ᵀ M_{A,j} = P_{j,:}ᵀ into workspace.row (free, since
+/// P = M_{:,A} R⁻¹), z = M_AA⁻¹ M_{A,j} = T r into workspace.direction, and the step
+/// s = M_{:,j} − P r = M_{:,j} − M_{:,A} z into workspace.step: two gemvs, ≈ a²/2 + a·Nz flops, no
+/// triangular solve. Returns the Schur complement M_jj − ‖r‖² (= s_j).
+template <typename Scalar, int Nz>
+Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const int a = w.num_active;
+  const Scalar* const basis = w.basis_storage;
+  const Scalar* const inverse_factor = w.inverse_factor_storage;
+  Scalar* const row = w.row.data();
+  Scalar* const direction = w.direction.data();
+  Scalar* const step = w.step.data();
+  Scalar row_norm = Scalar(0);
+  for (int k = 0; k < a; ++k) {
+    row[k] = basis[static_cast<std::ptrdiff_t>(k) * Nz + j];
+    row_norm += row[k] * row[k];
+  }
+  // z = T r over the leading a×a block (its strict lower triangle holds exact zeros), as axpys
+  // of equal length a, four columns per pass; every sum runs k = 0, 1, 2, … whatever the SIMD
+  // width, so scalar and vector builds agree bit for bit.
+  for (int i = 0; i < a; ++i) direction[i] = Scalar(0);
+  {
+    int k = 0;
+    for (; k + 4 <= a; k += 4) {
+      const Scalar* const t0 = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+      const Scalar* const t1 = t0 + Nz;
+      const Scalar* const t2 = t1 + Nz;
+      const Scalar* const t3 = t2 + Nz;
+      const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+      // Rows ≥ k + 4 of these columns are exact zeros (T is upper triangular): skipping them
+      // changes no bit of the result and halves the work.
+      for (int i = 0; i < k + 4; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
+    }
+    for (; k < a; ++k) {
+      const Scalar* const tk = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+      const Scalar rk = row[k];
+      for (int i = 0; i <= k; ++i) direction[i] += rk * tk[i];
+    }
+  }
+  // s = M_{:,j} − P r: fixed-length (Nz) axpys, four columns per pass over s; the sums are still
+  // taken left to right, k = 0, 1, 2, …
+  const Scalar* const m_j = data.inverse_hessian.data() + static_cast<std::ptrdiff_t>(j) * Nz;
+  for (int i = 0; i < Nz; ++i) step[i] = m_j[i];
+  int k = 0;
+  for (; k + 4 <= a; k += 4) {
+    const Scalar* const p0 = basis + static_cast<std::ptrdiff_t>(k) * Nz;
+    const Scalar* const p1 = p0 + Nz;
+    const Scalar* const p2 = p1 + Nz;
+    const Scalar* const p3 = p2 + Nz;
+    const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+    for (int i = 0; i < Nz; ++i) step[i] = step[i] - r0 * p0[i] - r1 * p1[i] - r2 * p2[i] - r3 * p3[i];
+  }
+  for (; k < a; ++k) {
+    const Scalar* const pk = basis + static_cast<std::ptrdiff_t>(k) * Nz;
+    const Scalar rk = row[k];
+    for (int i = 0; i < Nz; ++i) step[i] -= rk * pk[i];
+  }
+  return data.inverse_hessian(j, j) - row_norm;
+}
+
+/// Adds bound j (after PrepareColumn) to R, T = R⁻¹ and P = M_{:,A} R⁻¹:
+/// R' = [R r; 0 d], T' = [T −z/d; 0 1/d], P' = [P s/d], d = sqrt(Schur complement), given
+/// inverse_d = 1/d. `sign` is the multiplier's required sign (MultiplierSign).
+template <typename Scalar, int Nz>
+void AppendActive(int j, Scalar schur, Scalar inverse_d, Scalar sign, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const int a = w.num_active;
+  w.multiplier_sign(a) = sign;
+  CholeskyAppendInPlace(w.factor(), a, w.row, schur);
+  auto inverse_factor = w.inverse_factor();
+  inverse_factor.col(a).head(a) = w.direction.head(a) * -inverse_d;
+  inverse_factor.row(a).head(a).setZero();
+  inverse_factor(a, a) = inverse_d;
+  Scalar* const column = w.basis_storage + static_cast<std::ptrdiff_t>(a) * Nz;
+  for (int i = 0; i < Nz; ++i) {
+    const Scalar value = w.step(i) * inverse_d;
+    column[i] = value;
+    w.schur_diagonal(i) -= value * value;
+  }
+  w.violation_floor(j) = std::numeric_limits<Scalar>::infinity();  // active: never a candidate
+  w.active_index[a] = j;
+  ++w.num_active;
+}
+
+/// Removes active entry k (factor column, index, multiplier) and frees its variable. The Givens
+/// rotations that restore R are applied to the columns of P and T as well; T then loses row k.
+template <typename Scalar, int Nz>
+void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const int a = w.num_active;
+  auto basis = w.basis();
+  auto inverse_factor = w.inverse_factor();
+  CholeskyDeleteInPlace(w.factor(), a, k, [&](int p, Scalar c, Scalar s) {
+    RotateColumns(basis, Nz, p, c, s);
+    // Columns p, p+1 of T are zero below row p+1 at this point (T upper triangular, earlier
+    // rotations only mixed neighbouring columns): rotating the zeros would change nothing.
+    RotateColumns(inverse_factor, p + 2, p, c, s);
+  });
+  // The rotations keep the row norms of P; the dropped direction is now its last column.
+  w.schur_diagonal += basis.col(a - 1).cwiseAbs2();
+  // T_new = (T Gᵀ) without row k and without its last column (the rotated row k is zero in exact
+  // arithmetic); the strictly lower triangle is reset to exact zeros.
+  for (int col = 0; col + 1 < a; ++col) {
+    for (int row = k; row + 1 < a; ++row) inverse_factor(row, col) = inverse_factor(row + 1, col);
+    for (int row = col + 1; row + 1 < a; ++row) inverse_factor(row, col) = Scalar(0);
+  }
+  w.side[w.active_index[k]] = kFree;
+  for (int p = k; p + 1 < a; ++p) {
+    w.active_index[p] = w.active_index[p + 1];
+    w.multipliers(p) = w.multipliers(p + 1);
+    w.multiplier_sign(p) = w.multiplier_sign(p + 1);
+  }
+  --w.num_active;
+}
+
+}  // namespace holdfast::runtime::detail
