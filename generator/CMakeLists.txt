@@ -9,6 +9,7 @@ add_library(holdfast_generator STATIC
   src/offset_free.cpp
   src/riccati.cpp
   src/sha256.cpp
+  src/solver_constants.cpp
   src/spec.cpp
   src/trim.cpp
   src/unconstrained.cpp

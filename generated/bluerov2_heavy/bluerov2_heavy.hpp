@@ -12,6 +12,8 @@
 /// Step() runs one controller sample; see holdfast/runtime/mpc_step.hpp for its contract
 /// (always within the input bounds, never NaN, no heap, no exceptions).
 
+#include <cstddef>
+
 #include "holdfast/runtime/mpc_step.hpp"
 
 namespace holdfast::generated::bluerov2_heavy {
@@ -38,6 +40,12 @@ using StateVector = Problem::StateVector;      ///< measured state or reference,
 using InputVector = Problem::InputVector;      ///< absolute thrust [input units]
 using PreviewMatrix = Problem::PreviewMatrix;  ///< column j = previewed disturbance at step j
 using Workspace = Problem::Workspace;          ///< caller-owned, one per controller instance
+
+/// Bytes of one Workspace: place it in static memory (.bss) on a microcontroller, not on the stack.
+/// Its layout does not depend on Eigen's vectorisation flags; this check catches a build
+/// whose runtime headers differ from the ones the controller was generated for.
+inline constexpr std::size_t kWorkspaceBytes = 173824;
+static_assert(sizeof(Workspace) == kWorkspaceBytes, "bluerov2_heavy: Workspace layout differs from the generated one: regenerate the controller with this holdfast runtime");
 
 /// The constant problem data (maps, Hessian, bounds, solver settings).
 const Problem& problem() noexcept;

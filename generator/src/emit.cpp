@@ -1,5 +1,6 @@
 #include "holdfast/gen/emit.hpp"
 
+#include "holdfast/gen/solver_constants.hpp"
 #include "holdfast/gen/unconstrained.hpp"
 
 #include <cmath>
@@ -17,7 +18,10 @@ std::string AsFloatingLiteral(std::string text) {
 
 class Emitter {
  public:
-  explicit Emitter(const GeneratedController& g) : g_(g), is_float_(g.spec.scalar == ScalarType::kFloat) {}
+  explicit Emitter(const GeneratedController& g)
+      : g_(g),
+        is_float_(g.spec.scalar == ScalarType::kFloat),
+        c_(ComputeSolverConstants(g.qp, g.spec.scalar, g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0)) {}
 
   std::string Number(double value) const {
     return is_float_ ? FormatFloat(static_cast<float>(value)) : FormatDouble(value);
@@ -84,7 +88,7 @@ class Emitter {
         g_.spec.name, g_.model.name, g_.model.summary, qp.horizon, FormatDouble(g_.spec.sample_time),
         qp.horizon * qp.num_inputs,
         g_.spec.terminal == TerminalWeight::kDare ? "DARE" : (g_.spec.terminal == TerminalWeight::kMatrix ? "from the spec" : "Q"));
-    out += "\n#include \"holdfast/runtime/mpc_step.hpp\"\n\n";
+    out += "\n#include <cstddef>\n\n#include \"holdfast/runtime/mpc_step.hpp\"\n\n";
     out += fmt::format("namespace {} {{\n\n", g_.spec.cpp_namespace);
     out += fmt::format("using Scalar = {};\n\n", is_float_ ? "float" : "double");
     out += fmt::format("inline constexpr int kNumStates = {};\n", qp.num_states);
@@ -117,6 +121,14 @@ class Emitter {
     out += "using InputVector = Problem::InputVector;      ///< absolute thrust [input units]\n";
     out += "using PreviewMatrix = Problem::PreviewMatrix;  ///< column j = previewed disturbance at step j\n";
     out += "using Workspace = Problem::Workspace;          ///< caller-owned, one per controller instance\n\n";
+    out += fmt::format(
+        "/// Bytes of one Workspace: place it in static memory (.bss) on a microcontroller, not on the stack.\n"
+        "/// Its layout does not depend on Eigen's vectorisation flags; this check catches a build\n"
+        "/// whose runtime headers differ from the ones the controller was generated for.\n"
+        "inline constexpr std::size_t kWorkspaceBytes = {};\n"
+        "static_assert(sizeof(Workspace) == kWorkspaceBytes, \"{}: Workspace layout differs from the generated one: "
+        "regenerate the controller with this holdfast runtime\");\n\n",
+        c_.workspace_bytes, g_.spec.name);
     out += "/// The constant problem data (maps, Hessian, bounds, solver settings).\n";
     out += "const Problem& problem() noexcept;\n\n";
     out += "/// One controller sample: thrust for the measured state, the reference (x_p for station keeping\n"
@@ -137,7 +149,7 @@ class Emitter {
   }
 
   std::string Source() const {
-    const auto& qp = g_.qp;
+    const auto& qp = c_.stored;  // the data as stored in the controller's scalar
     const int nz = qp.horizon * qp.num_inputs;
     std::string out = Banner();
     out += fmt::format("#include \"{0}/{0}.hpp\"\n\n#include <iterator>\n\n", g_.spec.name);
@@ -184,7 +196,7 @@ class Emitter {
             fmt::format("Steady-state Kalman gain L_x (filter form); error dynamics spectral radius {:.6g}.", of.observer_spectral_radius));
       Array(out, "kObserverDisturbanceGain", of.observer_disturbance_gain, "Steady-state Kalman gain L_d.");
     }
-    const UnconstrainedMap unc = ComputeUnconstrainedMap(qp, is_float_ ? std::ldexp(1.0, -24) : std::ldexp(1.0, -53));
+    const UnconstrainedMap& unc = c_.unconstrained;
     // Column-major (one row of this array per column of K): the step sums z_j K_{:,j} and skips
     // the exact zeros of z (a zero reference, unpreviewed channels), reading only those columns.
     Array(out, "kUnconstrainedMap", unc.map.transpose(),
@@ -192,6 +204,8 @@ class Emitter {
     Array(out, "kUnconstrainedConstant", unc.constant.transpose(), "k0 = −H⁻¹ f0.");
     Array(out, "kUnconstrainedColumnError", unc.column_error.transpose(),
           "c_j: |fl(K z + k0) − U_unc| ≤ Σ c_j |z_j| + c_0 componentwise (rounding of the map and of its evaluation).");
+    Array(out, "kLinearTermColumnError", c_.linear_term_column_error.transpose(),
+          "d_j: |fl(f) − f| ≤ Σ d_j |z_j| + d_0 componentwise, f = F z + f0 as the step forms it (the linear-term path).");
     out += "constexpr Problem MakeProblem() {\n  Problem p{};\n";
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
@@ -204,6 +218,8 @@ class Emitter {
     out += "  p.unconstrained_map = kUnconstrainedMap;\n  p.unconstrained_constant = kUnconstrainedConstant;\n";
     out += "  p.unconstrained_column_error = kUnconstrainedColumnError;\n";
     out += fmt::format("  p.unconstrained_constant_error = {};\n", Number(unc.constant_error));
+    out += "  p.linear_term_column_error = kLinearTermColumnError;\n";
+    out += fmt::format("  p.linear_term_constant_error = {};\n", Number(c_.linear_term_constant_error));
     if (g_.offset_free) {
       out += "  p.disturbance_map = kDisturbanceMap;\n  p.observer_state = kObserverState;\n";
       out += "  p.observer_input = kObserverInput;\n";
@@ -211,8 +227,12 @@ class Emitter {
       out += "  p.observer_disturbance = kObserverDisturbance;\n  p.observer_affine = kObserverAffine;\n";
       out += "  p.observer_state_gain = kObserverStateGain;\n  p.observer_disturbance_gain = kObserverDisturbanceGain;\n";
     }
-    out += fmt::format("  p.eigenvalue_min = {};  // λ_min(H) rounded down by 1e-9 relative (a rigorous lower bound)\n", Number(qp.eigenvalue_min * (1.0 - 1e-9)));
-    out += fmt::format("  p.eigenvalue_max = {};  // λ_max(H) rounded up by 1e-9 relative\n", Number(qp.eigenvalue_max * (1.0 + 1e-9)));
+    out += fmt::format("  p.eigenvalue_min = {};  // λ_min(H) rounded down by 1e-9 relative{} (a rigorous lower bound)\n",
+                       Number(c_.eigenvalue_min), is_float_ ? ", of H as stored in float, then down into float" : "");
+    out += fmt::format("  p.eigenvalue_max = {};  // λ_max(H) rounded up by 1e-9 relative{}\n", Number(c_.eigenvalue_max),
+                       is_float_ ? ", of H as stored in float, then up into float" : "");
+    out += fmt::format("  p.hessian_norm = {};  // ≥ ‖H‖∞ = max_i Σ_j |H_ij| (the certificate's rounding term)\n",
+                       Number(c_.hessian_norm));
     out += fmt::format("  p.max_newton_iterations = {};\n", g_.spec.max_newton_iterations);
     out += fmt::format("  p.max_gradient_iterations = {};\n", g_.spec.max_gradient_iterations);
     out += fmt::format("  p.tolerance = {};  // bound on |U − U*|₂ [input units]\n", Number(g_.spec.tolerance));
@@ -246,6 +266,7 @@ class Emitter {
  private:
   const GeneratedController& g_;
   bool is_float_;
+  SolverConstants c_;
 };
 
 }  // namespace
