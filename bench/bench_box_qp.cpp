@@ -52,13 +52,13 @@ Context& Ctx() {
 BoxQpData<double, 60> DataDouble() {
   const QpOffline& off = Ctx().offline;
   return MakeBoxQpData<double, 60>(off.hessian.data(), off.inverse_hessian.data(), off.min_eigenvalue,
-                                   off.max_eigenvalue);
+                                   off.max_eigenvalue, off.hessian_norm);
 }
 
 BoxQpData<float, 60> DataFloat() {
   const QpOffline& off = Ctx().offline;
   return MakeBoxQpData<float, 60>(Ctx().hessian_float.data(), Ctx().inverse_float.data(),
-                                  float(off.min_eigenvalue * 0.99), float(off.max_eigenvalue * 1.01));
+                                  float(off.min_eigenvalue * 0.99), float(off.max_eigenvalue * 1.01), 0.0f);
 }
 
 Vector ShiftByOneStage(const Vector& u) {
@@ -164,7 +164,8 @@ void SolveDouble(benchmark::State& state, const QpInstance* qp, int mode) {
   Vector u;
   SolveInfo info{};
   for (auto _ : state) {
-    info = SolveBoxQp<double, 60>(data, qp->linear, qp->lower, qp->upper, warm, settings, *workspace, u);
+    info = SolveBoxQp<double, 60>(data, qp->linear, qp->lower, qp->upper,
+                                  WarmStart<double, 60>(warm != nullptr ? warm->data() : nullptr), settings, *workspace, u);
     benchmark::DoNotOptimize(u.data());
     benchmark::ClobberMemory();
   }
@@ -284,7 +285,8 @@ void AtCaps(benchmark::State& state, bool newton_enabled) {
   Vector u;
   SolveInfo info{};
   for (auto _ : state) {
-    info = SolveBoxQp<double, 60>(data, qp->linear, qp->lower, qp->upper, &shifted, settings, *workspace, u);
+    info = SolveBoxQp<double, 60>(data, qp->linear, qp->lower, qp->upper, WarmStart<double, 60>(shifted), settings,
+                                  *workspace, u);
     benchmark::DoNotOptimize(u.data());
     benchmark::ClobberMemory();
   }

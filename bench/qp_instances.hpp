@@ -34,6 +34,7 @@ struct QpInstance {
 struct QpOffline {
   Matrix hessian, inverse_hessian;
   double min_eigenvalue = 0, max_eigenvalue = 0;  // rounded outwards by a relative 1e-9
+  double hessian_norm = 0;  // max_i Σ_j |H_ij| (rounded up by a relative 1e-12)
 };
 
 inline bool ReadVector(std::istream& in, int n, double* out) {
@@ -92,6 +93,7 @@ inline QpOffline ComputeOffline(const Matrix& hessian) {
   const Eigen::SelfAdjointEigenSolver<Matrix> eig(hessian, Eigen::EigenvaluesOnly);
   off.min_eigenvalue = eig.eigenvalues()(0) * (1 - 1e-9);
   off.max_eigenvalue = eig.eigenvalues()(kNumVariables - 1) * (1 + 1e-9);
+  off.hessian_norm = hessian.cwiseAbs().rowwise().sum().maxCoeff() * (1 + 1e-12);
   return off;
 }
 

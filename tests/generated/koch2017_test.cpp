@@ -10,6 +10,8 @@
 #include "koch2017/koch2017.hpp"
 #include "support/qp_instance.hpp"
 #include "support/qp_states.hpp"
+#include "support/reference_box_qp.hpp"
+#include "support/step_reference.hpp"
 
 namespace holdfast {
 namespace {
@@ -74,9 +76,9 @@ TEST_CASE("koch2017: stepping the generated controller on the shared instances r
 }
 
 // The constrained step solves the QP given by its minimiser K z + k0 and adds √(L/μ) times the
-// minimiser's a-priori error to the bound (mpc_step.hpp); it forms f only when that term would
-// exceed half the tolerance. Which path ran shows in Workspace::linear: only the second writes it.
-TEST_CASE("koch2017: the constrained step forms f only when the minimiser's error bound is too large") {
+// minimiser's a-priori error to the bound (mpc_step.hpp), or forms f and adds the rounding of f
+// over μ: whichever term is smaller, the minimiser while its term is at most half the tolerance.
+TEST_CASE("koch2017: the constrained step takes the minimiser path near station and reports a bound that holds far") {
   const auto& g = InMemory();
   const std::string file = HOLDFAST_TEST_DATA_DIR "/qp/stress_t01.80.txt";
   const testing::QpInstance instance = testing::ReadQpInstance(file);
@@ -91,6 +93,7 @@ TEST_CASE("koch2017: the constrained step forms f only when the minimiser's erro
   workspace.linear.setConstant(std::nan(""));
   const auto near = ctl::Step(ctl::StateVector(dx), ctl::StateVector::Zero(), p, workspace, thrust);
   CHECK(near.status == runtime::SolveStatus::kConverged);
+  CHECK(near.path == runtime::StepPath::kMinimiser);
   CHECK(near.optimality <= 1e-6);
   // The reported bound includes √(L/μ)·√Nz·e, e = Σ c_j |z_j| + c_0 the a-priori error of K z + k0.
   const auto& problem = ctl::problem();
@@ -104,14 +107,29 @@ TEST_CASE("koch2017: the constrained step forms f only when the minimiser's erro
   CHECK(workspace.linear.array().isNaN().all());  // f never formed
   CHECK((workspace.solution - instance.solution).cwiseAbs().maxCoeff() < 1e-6);
 
-  // 40× the pose error: the a-priori error of K z grows with |z| past half the tolerance.
-  ctl::Reset(workspace);
-  workspace.linear.setConstant(std::nan(""));
-  const auto far = ctl::Step(ctl::StateVector(40.0 * dx), ctl::StateVector::Zero(), p, workspace, thrust);
-  CHECK(far.status == runtime::SolveStatus::kConverged);
-  CHECK(far.optimality <= 1e-6);
-  CHECK(workspace.linear.allFinite());  // f formed, the QP solved from it
-  CHECK(((thrust.array() >= g.input_lower.array()) && (thrust.array() <= g.input_upper.array())).all());
+  // 40× the pose error: both a-priori terms grow with |z|; the step's bound (whichever path) must
+  // still bound the distance to the exact optimum, from f = F z + f0 in long double.
+  for (const double scale : {4.0, 40.0}) {
+    CAPTURE(scale);
+    ctl::Reset(workspace);
+    const ctl::StateVector x = scale * dx;
+    const auto far = ctl::Step(x, ctl::StateVector::Zero(), p, workspace, thrust);
+    CAPTURE(std::string(runtime::ToString(far.status)));
+    CAPTURE(std::string(runtime::ToString(far.path)));
+    CAPTURE(far.newton_iterations);
+    CAPTURE(far.face_solves);
+    CAPTURE(far.gradient_iterations);
+    CHECK((far.status == runtime::SolveStatus::kConverged || far.status == runtime::SolveStatus::kSolvedInaccurate));
+    CHECK(((thrust.array() >= g.input_lower.array()) && (thrust.array() <= g.input_upper.array())).all());
+    const testing::LongVector exact =
+        testing::ReferenceBoxQp(testing::HessianOf(problem), testing::ExactLinearTerm(problem, x, ctl::StateVector(ctl::StateVector::Zero()), p),
+                                workspace.lower.cast<double>(), workspace.upper.cast<double>(), workspace.solution);
+    const double distance = static_cast<double>((workspace.solution.cast<long double>() - exact).norm());
+    CAPTURE(distance);
+    CAPTURE(far.optimality);
+    CHECK(distance <= far.optimality);
+    CHECK(far.optimality < 1e-5);  // not vacuous: the bound stays useful at 40× a recovery's error
+  }
 }
 
 TEST_CASE("koch2017: non-finite or huge inputs give the invalid-input status and the trim thrust") {
@@ -126,9 +144,17 @@ TEST_CASE("koch2017: non-finite or huge inputs give the invalid-input status and
       if (where == 1) ref(6) = bad;
       if (where == 2) preview(4, 7) = bad;
       ctl::Workspace workspace;
-      ctl::InputVector thrust = ctl::InputVector::Constant(std::nan(""));
+      ctl::Reset(workspace);
+      ctl::InputVector thrust;
+      // A valid constrained step first, so that there is a warm start to forget.
+      REQUIRE(ctl::Step(ctl::StateVector::Constant(0.5), ctl::StateVector::Zero(), ctl::PreviewMatrix::Zero(), workspace,
+                        thrust)
+                  .path != runtime::StepPath::kInvalidInput);
+      REQUIRE(workspace.has_solution);
+      thrust = ctl::InputVector::Constant(std::nan(""));
       const auto info = ctl::Step(x, ref, preview, workspace, thrust);
       CHECK(info.status == runtime::SolveStatus::kInvalidInput);
+      CHECK(info.path == runtime::StepPath::kInvalidInput);
       CHECK(thrust.allFinite());
       CHECK((thrust - InMemory().trim.input).cwiseAbs().maxCoeff() == 0.0);
       CHECK_FALSE(workspace.has_solution);

@@ -1,6 +1,6 @@
 # Runtime (onboard solver) tests: one executable, every TEST_CASE registered with CTest.
 holdfast_add_test(holdfast_runtime_tests
-  SOURCES box_qp_test.cpp box_qp_minimiser_test.cpp qp_instances_test.cpp invalid_input_test.cpp
+  SOURCES box_qp_test.cpp box_qp_minimiser_test.cpp box_qp_phases_test.cpp qp_instances_test.cpp invalid_input_test.cpp
           no_allocation_test.cpp dense_cholesky_test.cpp
   LIBS holdfast::runtime)
 target_compile_options(holdfast_runtime_tests PRIVATE

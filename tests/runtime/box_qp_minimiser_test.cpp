@@ -54,7 +54,9 @@ SolveInfo SolveAndCheck(const test::RandomBoxQp<Nz>& qp, const CallerMinimiser<N
   auto workspace = std::make_unique<BoxQpWorkspace<double, Nz>>();
   Vector<Nz> u;
   const SolveInfo info =
-      SolveBoxQpFromMinimiser<double, Nz>(qp.Data(), m.value, qp.lower, qp.upper, warm, settings, *workspace, u);
+      SolveBoxQpFromMinimiser<double, Nz>(qp.Data(), m.value, qp.lower, qp.upper,
+                                          WarmStart<double, Nz>(warm != nullptr ? warm->data() : nullptr), settings,
+                                          *workspace, u);
   CAPTURE(info.newton_iterations);
   CAPTURE(info.gradient_iterations);
   CAPTURE(info.optimality);
@@ -102,12 +104,14 @@ TEST_CASE("SolveBoxQpFromMinimiser: with the warm face right, one small factoris
     CAPTURE(active);
     const auto qp = test::MakeRandomBoxQp<60>(rng, 1e3, active);
     const SolveInfo info = SolveAndCheck<60>(*qp, MinimiserOf<60>(*qp, 0.0, rng), &qp->solution, settings, true);
-    CHECK(info.newton_iterations == 1);
+    CHECK(info.face_solves == 1);  // the warm face, and nothing else
+    CHECK(info.newton_iterations == 0);
+    CHECK(info.gradient_iterations == 0);
   }
 }
 
-// Phase 3 needs f itself: in this mode it forms f = fl(−H·minimiser) once. (The Newton attempts
-// inside Phase 3 are not reached here: Phase 2 uses up the Newton cap before Phase 3 starts.)
+// Phase 3 needs f itself: in this mode it forms f = fl(−H·minimiser) once, and its face solves
+// use the minimiser form.
 TEST_CASE("SolveBoxQpFromMinimiser: the gradient phase (Newton off or capped) stays feasible and keeps the bound") {
   std::mt19937 rng(99);
   const auto qp = test::MakeRandomBoxQp<60>(rng, 1e3, 30);
@@ -117,12 +121,23 @@ TEST_CASE("SolveBoxQpFromMinimiser: the gradient phase (Newton off or capped) st
   gradient_only.max_gradient_iterations = 50;
   const SolveInfo capped = SolveAndCheck<60>(*qp, m, nullptr, gradient_only, false);
   CHECK(capped.gradient_iterations == 50);
+  // Phase 2 skipped: Phase 3 from the projection of the minimiser, its face solve at
+  // iteration 10 finishes.
+  BoxQpSettings<double> attempts;
+  attempts.max_newton_iterations = 0;
+  attempts.newton_attempt_period = 10;
+  const SolveInfo finished = SolveAndCheck<60>(*qp, m, nullptr, attempts, true);
+  CHECK(finished.gradient_iterations >= 10);
+  CHECK(finished.gradient_iterations % 10 == 0);  // finished at an attempt
+  CHECK(finished.newton_iterations == 0);
+  CHECK(finished.face_solves >= 1);
+  // Phase 2 starved (it needs ≈ 30): the face solve after its cap finishes, no Phase 3.
   BoxQpSettings<double> starved;
-  starved.max_newton_iterations = 20;  // Phase 2 needs ≈ 30: capped, the fast gradient finishes
-  starved.newton_attempt_period = 10;
-  const SolveInfo finished = SolveAndCheck<60>(*qp, m, nullptr, starved, true);
-  CHECK(finished.gradient_iterations >= 1);
-  CHECK(finished.newton_iterations <= 20);
+  starved.max_newton_iterations = 20;
+  const SolveInfo after_cap = SolveAndCheck<60>(*qp, m, nullptr, starved, true);
+  CHECK(after_cap.newton_iterations == 20);
+  CHECK(after_cap.face_solves >= 1);
+  CHECK(after_cap.gradient_iterations == 0);
 }
 
 TEST_CASE("SolveBoxQpFromMinimiser: a non-finite or huge minimiser gives kInvalidInput and the safe output") {

@@ -38,7 +38,7 @@ void CheckRandomProblems(double condition, int num_active, bool warm, int seed) 
     Eigen::Matrix<double, Nz, 1> guess = qp->solution;
     for (int i = 0; i < Nz; i += 3) guess(i) = 0.5 * (qp->lower(i) + qp->upper(i));
     const SolveInfo info = SolveBoxQp<double, Nz>(data, qp->linear, qp->lower, qp->upper,
-                                                  warm ? &guess : nullptr, settings, *workspace, u);
+                                                  WarmStart<double, Nz>(warm ? guess.data() : nullptr), settings, *workspace, u);
     CAPTURE(trial);
     CAPTURE(info.newton_iterations);
     CAPTURE(info.gradient_iterations);
@@ -177,7 +177,7 @@ TEST_CASE("SolveBoxQp: float solves random well-conditioned problems to its defa
     const Eigen::Matrix<float, 20, 20> h = qp->hessian.cast<float>();
     const Eigen::Matrix<float, 20, 20> m = qp->inverse_hessian.cast<float>();
     const auto data = MakeBoxQpData<float, 20>(h.data(), m.data(), float(qp->min_eigenvalue * 0.999),
-                                               float(qp->max_eigenvalue * 1.001));
+                                               float(qp->max_eigenvalue * 1.001), 0.0f);
     const Eigen::Matrix<float, 20, 1> f = qp->linear.cast<float>(), lb = qp->lower.cast<float>(),
                                       ub = qp->upper.cast<float>();
     Eigen::Matrix<float, 20, 1> u;
@@ -210,22 +210,28 @@ TEST_CASE("SolveBoxQp: with Newton disabled the fast gradient runs to its cap an
   CHECK((u - qp->solution).norm() <= info.optimality + kReferenceError);  // still a valid bound
 }
 
-TEST_CASE("SolveBoxQp: a tight Newton cap falls back to the gradient phase, which finishes") {
+TEST_CASE("SolveBoxQp: with Phase 2 skipped, Phase 3's Newton attempts (face solves) finish") {
   std::mt19937 rng(5);
-  const auto qp = test::MakeRandomBoxQp<60>(rng, 1e3, 40);
   auto workspace = std::make_unique<BoxQpWorkspace<double, 60>>();
   BoxQpSettings<double> settings;
-  settings.max_newton_iterations = 60;  // Phase 2 needs ≈ 40+ of them; Phase 3 attempts get the rest
+  settings.max_newton_iterations = 0;
   settings.newton_attempt_period = 10;
-  Eigen::Matrix<double, 60, 1> u;
-  BoxQpSettings<double> starved = settings;
-  starved.max_newton_iterations = 20;
-  const SolveInfo info = SolveBoxQp<double, 60>(qp->Data(), qp->linear, qp->lower, qp->upper,
-                                                nullptr, starved, *workspace, u);
-  CHECK(info.newton_iterations <= 20);
-  CHECK(info.gradient_iterations >= 1);
-  CHECK(WithinBounds<60>(u, qp->lower, qp->upper));
-  CHECK((u - qp->solution).norm() <= info.optimality + kReferenceError);
+  for (const int active : {10, 25, 40}) {
+    CAPTURE(active);
+    const auto qp = test::MakeRandomBoxQp<60>(rng, 1e3, active);
+    Eigen::Matrix<double, 60, 1> u;
+    const SolveInfo info = SolveBoxQp<double, 60>(qp->Data(), qp->linear, qp->lower, qp->upper, nullptr, settings,
+                                                  *workspace, u);
+    CAPTURE(info.gradient_iterations);
+    CAPTURE(info.face_solves);
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK(info.newton_iterations == 0);
+    CHECK(info.face_solves >= 1);
+    CHECK(info.gradient_iterations % settings.newton_attempt_period == 0);  // finished at an attempt
+    CHECK(info.gradient_iterations < settings.max_gradient_iterations);
+    CHECK(WithinBounds<60>(u, qp->lower, qp->upper));
+    CHECK((u - qp->solution).norm() <= info.optimality + kReferenceError);
+  }
 }
 
 TEST_CASE("ToString(SolveStatus) names every status") {

@@ -12,11 +12,13 @@ SolveInfo InstantiateSolver(const Scalar* hessian, const Scalar* inverse_hessian
                             const Eigen::Matrix<Scalar, Nz, 1>& upper,
                             BoxQpWorkspace<Scalar, Nz>& workspace,
                             Eigen::Matrix<Scalar, Nz, 1>& solution) noexcept {
-  const auto data = MakeBoxQpData<Scalar, Nz>(hessian, inverse_hessian, Scalar(1e-3), Scalar(1));
+  const auto data = MakeBoxQpData<Scalar, Nz>(hessian, inverse_hessian, Scalar(1e-3), Scalar(1), Scalar(2));
   const BoxQpSettings<Scalar> settings;
-  const SolveInfo explicit_f = SolveBoxQp<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+  const SolveInfo explicit_f = SolveBoxQp<Scalar, Nz>(data, linear, lower, upper, WarmStart<Scalar, Nz>(solution), settings, workspace,
+                                                       solution, MinimiserSeed<Scalar, Nz>(linear));
   const SolveInfo from_minimiser =
-      SolveBoxQpFromMinimiser<Scalar, Nz>(data, linear, lower, upper, &solution, settings, workspace, solution);
+      SolveBoxQpFromMinimiser<Scalar, Nz>(data, linear, lower, upper, WarmStart<Scalar, Nz>(solution), settings, workspace,
+                                          solution);
   return explicit_f.newton_iterations > from_minimiser.newton_iterations ? explicit_f : from_minimiser;
 }
 

@@ -79,7 +79,7 @@ TEST_CASE("SolveBoxQp: NaN, Inf and huge values give kInvalidInput and the safe 
     SUBCASE("warm start") {
       Vector warm = fx.qp->solution;
       warm(7) = bad;
-      CheckSafeOutput(SolveBoxQp<double, kN>(data, fx.qp->linear, fx.qp->lower, fx.qp->upper, &warm,
+      CheckSafeOutput(SolveBoxQp<double, kN>(data, fx.qp->linear, fx.qp->lower, fx.qp->upper, WarmStart<double, kN>(warm),
                                              settings, *fx.workspace, u),
                       u, fx.qp->lower, fx.qp->upper);
     }
@@ -123,7 +123,7 @@ TEST_CASE("SolveBoxQp: corrupt matrices (NaN in M) never leak NaN into the outpu
   Eigen::Matrix<double, kN, kN> corrupt = fx.qp->inverse_hessian;
   corrupt(4, 4) = kNaN;
   const auto data = MakeBoxQpData<double, kN>(fx.qp->hessian.data(), corrupt.data(),
-                                              fx.qp->min_eigenvalue, fx.qp->max_eigenvalue);
+                                              fx.qp->min_eigenvalue, fx.qp->max_eigenvalue, fx.qp->hessian_norm);
   Vector u;
   const SolveInfo info = SolveBoxQp<double, kN>(data, fx.qp->linear, fx.qp->lower, fx.qp->upper,
                                                 nullptr, BoxQpSettings<double>{}, *fx.workspace, u);
@@ -139,7 +139,7 @@ TEST_CASE("SolveBoxQp: the solution may alias the warm start") {
   auto workspace = std::make_unique<BoxQpWorkspace<double, kN>>();
   Vector u = qp->solution;
   u.head(4).setZero();  // a wrong guess
-  const SolveInfo info = SolveBoxQp<double, kN>(qp->Data(), qp->linear, qp->lower, qp->upper, &u,
+  const SolveInfo info = SolveBoxQp<double, kN>(qp->Data(), qp->linear, qp->lower, qp->upper, WarmStart<double, kN>(u),
                                                 BoxQpSettings<double>{}, *workspace, u);
   CHECK(info.status == SolveStatus::kConverged);
   CHECK((u - qp->solution).norm() <= 1e-6);

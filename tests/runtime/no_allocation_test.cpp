@@ -117,7 +117,7 @@ void CheckNoAllocation(const qp_data::QpInstance& qp, const qp_data::QpOffline& 
   const auto h = std::make_unique<Matrix>(off.hessian.cast<Scalar>());
   const auto m = std::make_unique<Matrix>(off.inverse_hessian.cast<Scalar>());
   const auto data = MakeBoxQpData<Scalar, 60>(h->data(), m->data(), Scalar(off.min_eigenvalue * 0.99),
-                                              Scalar(off.max_eigenvalue * 1.01));
+                                              Scalar(off.max_eigenvalue * 1.01), Scalar(off.hessian_norm));
   auto workspace = std::make_unique<BoxQpWorkspace<Scalar, 60>>();
   const Vector f = qp.linear.cast<Scalar>(), lb = qp.lower.cast<Scalar>(), ub = qp.upper.cast<Scalar>();
   Vector warm = qp.solution.cast<Scalar>();
@@ -126,11 +126,11 @@ void CheckNoAllocation(const qp_data::QpInstance& qp, const qp_data::QpOffline& 
   Vector u;
   const long before = g_allocations.load();
   const SolveInfo cold = SolveBoxQp<Scalar, 60>(data, f, lb, ub, nullptr, settings, *workspace, u);
-  const SolveInfo shifted = SolveBoxQp<Scalar, 60>(data, f, lb, ub, &warm, settings, *workspace, u);
+  const SolveInfo shifted = SolveBoxQp<Scalar, 60>(data, f, lb, ub, WarmStart<Scalar, 60>(warm), settings, *workspace, u);
   const SolveInfo from_minimiser =
       SolveBoxQpFromMinimiser<Scalar, 60>(data, minimiser, lb, ub, nullptr, settings, *workspace, u);
   const SolveInfo from_minimiser_shifted =
-      SolveBoxQpFromMinimiser<Scalar, 60>(data, minimiser, lb, ub, &warm, settings, *workspace, u);
+      SolveBoxQpFromMinimiser<Scalar, 60>(data, minimiser, lb, ub, WarmStart<Scalar, 60>(warm), settings, *workspace, u);
   const long after = g_allocations.load();
   CHECK(after == before);
   CHECK(cold.status != SolveStatus::kInvalidInput);

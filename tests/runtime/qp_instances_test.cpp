@@ -38,7 +38,7 @@ TEST_CASE("qp instances: all 50 load and share one Hessian") {
 TEST_CASE("SolveBoxQp<double>: every thesis instance to 1e-6 N, cold, warm and shifted warm") {
   const auto& off = Offline();
   const auto data = MakeBoxQpData<double, 60>(off.hessian.data(), off.inverse_hessian.data(),
-                                              off.min_eigenvalue, off.max_eigenvalue);
+                                              off.min_eigenvalue, off.max_eigenvalue, off.hessian_norm);
   const BoxQpSettings<double> settings;
   auto workspace = std::make_unique<BoxQpWorkspace<double, 60>>();
   for (const auto& qp : Instances()) {
@@ -47,7 +47,8 @@ TEST_CASE("SolveBoxQp<double>: every thesis instance to 1e-6 N, cold, warm and s
     const qp_data::Vector* warm_starts[] = {nullptr, &qp.solution, &shifted};
     for (const qp_data::Vector* warm : warm_starts) {
       qp_data::Vector u;
-      const SolveInfo info = SolveBoxQp<double, 60>(data, qp.linear, qp.lower, qp.upper, warm,
+      const SolveInfo info = SolveBoxQp<double, 60>(data, qp.linear, qp.lower, qp.upper,
+                                                    WarmStart<double, 60>(warm != nullptr ? warm->data() : nullptr),
                                                     settings, *workspace, u);
       CAPTURE(warm == nullptr ? "cold" : warm == &qp.solution ? "warm" : "shifted");
       CHECK(info.status == SolveStatus::kConverged);
@@ -67,7 +68,7 @@ TEST_CASE("SolveBoxQp<float>: every thesis instance converges to its float toler
   const Eigen::Matrix<float, 60, 60> m = off.inverse_hessian.cast<float>();
   // Eigenvalue bounds widened by float's rounding of H (relative ≈ 60 · 6e-8 of ‖H‖).
   const auto data = MakeBoxQpData<float, 60>(h.data(), m.data(), float(off.min_eigenvalue * 0.99),
-                                             float(off.max_eigenvalue * 1.01));
+                                             float(off.max_eigenvalue * 1.01), 0.0f);
   const BoxQpSettings<float> settings;
   auto workspace = std::make_unique<BoxQpWorkspace<float, 60>>();
   double worst = 0;

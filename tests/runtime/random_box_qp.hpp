@@ -23,29 +23,31 @@ namespace holdfast::test {
 template <int Nz>
 struct RandomBoxQp {
   using Vector = Eigen::Matrix<double, Nz, 1>;
-  using Matrix = Eigen::Matrix<double, Nz, Nz>;
+  using Matrix = Eigen::MatrixXd;  // Nz × Nz, on the heap: fixed-size matrices would hit Eigen's stack limit at large Nz
   Matrix hessian, inverse_hessian;
   Vector linear, lower, upper, solution;
   double min_eigenvalue = 0, max_eigenvalue = 0;
+  double hessian_norm = 0;  // max_i Σ_j |H_ij|, rounded up by a relative 1e-12
 
   runtime::BoxQpData<double, Nz> Data() const {
     return runtime::MakeBoxQpData<double, Nz>(hessian.data(), inverse_hessian.data(),
-                                              min_eigenvalue * (1 - 1e-9), max_eigenvalue * (1 + 1e-9));
+                                              min_eigenvalue * (1 - 1e-9), max_eigenvalue * (1 + 1e-9),
+                                              hessian_norm);
   }
 };
 
 template <int Nz>
 std::unique_ptr<RandomBoxQp<Nz>> MakeRandomBoxQp(std::mt19937& rng, double condition, int num_active) {
   using LongVector = Eigen::Matrix<long double, Nz, 1>;
-  using LongMatrix = Eigen::Matrix<long double, Nz, Nz>;
+  using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   auto qp = std::make_unique<RandomBoxQp<Nz>>();
 
-  Eigen::Matrix<double, Nz, Nz> gaussian;
+  Eigen::MatrixXd gaussian(Nz, Nz);
   for (int j = 0; j < Nz; ++j)
     for (int i = 0; i < Nz; ++i) gaussian(i, j) = normal(rng);
-  const Eigen::Matrix<double, Nz, Nz> q = Eigen::HouseholderQR<Eigen::Matrix<double, Nz, Nz>>(gaussian).householderQ();
+  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(gaussian).householderQ();
   Eigen::Matrix<long double, Nz, 1> eigenvalues;
   for (int i = 0; i < Nz; ++i) {
     const double t = Nz > 1 ? double(i) / double(Nz - 1) : 0.0;
@@ -57,6 +59,7 @@ std::unique_ptr<RandomBoxQp<Nz>> MakeRandomBoxQp(std::mt19937& rng, double condi
   qp->hessian = (0.5L * (h + h.transpose())).template cast<double>();
   qp->inverse_hessian = (0.5L * (hinv + hinv.transpose())).template cast<double>();
   qp->max_eigenvalue = 1.0;
+  qp->hessian_norm = qp->hessian.cwiseAbs().rowwise().sum().maxCoeff() * (1 + 1e-12);
   qp->min_eigenvalue = 1.0 / condition;
 
   // Bounds: lb ∈ [−2, −0.5], ub ∈ [0.5, 2]; free components strictly inside (10 % margin).
