@@ -2,12 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
 
 namespace holdfast::gen {
+
+// K is solved in long double and its error bound takes the long-double solve as the reference for
+// the rounding of K to double (the `representation` term): with a long double no wider than
+// double that term is 0 and the bound is wrong, not merely loose.
+static_assert(std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits,
+              "ComputeUnconstrainedMap() needs a long double wider than double (x86-64: 64-bit mantissa, "
+              "AArch64/RISC-V Linux: 113); this compiler's long double is double (MSVC, Apple arm64, "
+              "-mlong-double-64). Fix: build the generator on such a host, or replace long double in "
+              "generator/src/unconstrained.cpp by a wider type (__float128 or double-double)");
 
 UnconstrainedMap ComputeUnconstrainedMap(const CondensedQp& qp, double unit_roundoff) {
   using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
