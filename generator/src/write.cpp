@@ -1,5 +1,6 @@
 #include "holdfast/gen/write.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -38,9 +39,33 @@ void WriteFilesAtomically(const std::string& folder, const std::vector<EmittedFi
   if (folder.empty()) {
     throw std::runtime_error("WriteFilesAtomically(): the output folder is empty. Fix: pass --out <folder>");
   }
-  const fs::path target = fs::path(folder).lexically_normal();
+  // Every file lands inside the staging folder: a path that is absolute or climbs out with ".."
+  // would be written beside it and outlive a failure.
+  for (size_t i = 0; i < files.size(); ++i) {
+    const fs::path relative(files[i].relative_path);
+    const bool climbs = std::any_of(relative.begin(), relative.end(), [](const fs::path& part) { return part == ".."; });
+    if (relative.empty() || relative.has_root_path() || climbs) {
+      throw std::invalid_argument(fmt::format("WriteFilesAtomically(): file {} has the path \"{}\", which is not a path inside "
+                                              "the output folder. Fix: emit a relative path without \"..\", e.g. \"koch2017.hpp\"",
+                                              i + 1, files[i].relative_path));
+    }
+  }
+  // "out/" names the folder "out" (its filename would be empty, and the staging folder would
+  // land inside the target).
+  fs::path target = fs::path(folder).lexically_normal();
+  if (!target.has_filename() && target.has_relative_path()) target = target.parent_path();
+  if (!target.has_filename() || target.filename() == "." || target.filename() == "..") {
+    throw std::runtime_error(fmt::format("WriteFilesAtomically(): the output folder \"{}\" has no name of its own. Fix: pass "
+                                         "the folder itself, e.g. --out generated/koch2017",
+                                         folder));
+  }
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
+  if (fs::exists(target) && !fs::is_directory(target)) {
+    throw std::runtime_error(fmt::format("WriteFilesAtomically(): \"{}\" exists and is not a folder. Fix: choose another "
+                                         "--out, or remove that file",
+                                         target.string()));
+  }
   fs::create_directories(parent, ec);
   if (ec) {
     throw std::runtime_error(fmt::format("WriteFilesAtomically(): cannot create the parent folder \"{}\" ({}). Fix: choose "

@@ -1,9 +1,15 @@
 // One test per malformed spec: each must fail with its own message that names the file, the
-// field, the bad value and the fix, and leave no output behind.
+// field, the bad value and the fix, and leave no output behind: an existing --out folder stays
+// byte for byte as it was and no staging (.tmp-*) or backup (.old-*) folder remains. Then the
+// atomic write itself: a failure while writing, and a successful replacement.
 #include <doctest/doctest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -14,6 +20,8 @@
 
 namespace holdfast::gen {
 namespace {
+
+namespace fs = std::filesystem;
 
 const char* kValidSpec = R"(
 [controller]
@@ -40,20 +48,69 @@ std::string Replace(std::string text, const std::string& from, const std::string
   return text.replace(at, from.size(), to);
 }
 
-// Runs the whole pipeline into a fresh folder, as holdfast-generate does; returns the error.
+// A fresh, empty scratch folder per test process (ctest runs the cases of this file in parallel,
+// one process each); the --out folder goes inside it, so anything else found there is a leftover.
+fs::path ScratchFolder() {
+  const fs::path dir = fs::temp_directory_path() / ("holdfast_spec_errors_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Every regular file under `dir`, by relative path, with its bytes.
+std::map<std::string, std::string> Contents(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    files[fs::relative(entry.path(), dir).generic_string()] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  return files;
+}
+
+// The entries of `parent` other than `out`: staging or backup folders left behind.
+std::string Leftovers(const fs::path& parent, const fs::path& out) {
+  std::string names;
+  for (const auto& entry : fs::directory_iterator(parent)) {
+    if (entry.path().filename() != out.filename()) names += entry.path().filename().string() + " ";
+  }
+  return names;
+}
+
+// An --out folder from an earlier run: a file at the top, one in a subfolder, one empty file.
+void PopulateOldOutput(const fs::path& out) {
+  fs::create_directories(out / "sub");
+  std::ofstream(out / "test_ctl.hpp", std::ios::binary) << "// from an earlier run\n";
+  std::ofstream(out / "sub" / "keep.txt", std::ios::binary) << "stale\n";
+  std::ofstream(out / "empty.txt", std::ios::binary);
+}
+
+// Runs the whole pipeline into an existing, populated --out folder, as holdfast-generate does;
+// returns the error. On an error the folder must be untouched; on success it must hold exactly
+// the emitted files. Either way nothing else may remain beside it.
 std::string GenerateError(const std::string& spec_text) {
-  // One folder per test process: ctest runs the cases of this file in parallel.
-  const auto out = std::filesystem::temp_directory_path() / ("holdfast_spec_errors_out_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(out);
+  const fs::path parent = ScratchFolder(), out = parent / "out";
+  PopulateOldOutput(out);
+  const auto before = Contents(out);
+  REQUIRE(before.size() == 3);
   std::string message;
+  std::vector<EmittedFile> files;
   try {
     const GeneratedController g = Generate(ParseSpecText(spec_text, "bad.toml"));
-    WriteFilesAtomically(out.string(), EmitController(g));
+    files = EmitController(g);
+    WriteFilesAtomically(out.string(), files);
   } catch (const std::exception& e) {
     message = e.what();
   }
-  if (!message.empty()) CHECK_MESSAGE(!std::filesystem::exists(out), "partial output left behind");
-  std::filesystem::remove_all(out);
+  if (!message.empty()) {
+    CHECK_MESSAGE(Contents(out) == before, "the existing --out folder was changed by a failed generation");
+  } else {
+    std::map<std::string, std::string> expected;
+    for (const EmittedFile& f : files) expected[f.relative_path] = f.text;
+    CHECK_MESSAGE(Contents(out) == expected, "the --out folder does not hold exactly the emitted files");
+  }
+  CHECK_MESSAGE(Leftovers(parent, out).empty(), "left beside --out: " << Leftovers(parent, out));
+  fs::remove_all(parent);
   return message;
 }
 
@@ -160,6 +217,64 @@ TEST_CASE("Spec error: an unwritable output folder is named and nothing is writt
   const GeneratedController g = Generate(ParseSpecText(kValidSpec, "ok.toml"));
   CHECK_THROWS_WITH_AS(WriteFilesAtomically("/proc/holdfast/out", EmitController(g)),
                        doctest::Contains("cannot create the parent folder \"/proc/holdfast\""), std::runtime_error);
+}
+
+TEST_CASE("Write: a file that fails after an earlier one was written leaves the existing folder as it was, nothing beside it") {
+  const fs::path parent = ScratchFolder(), out = parent / "out";
+  PopulateOldOutput(out);
+  const auto before = Contents(out);
+  // The staging folder has no subfolder "missing": a.hpp is written, then b.hpp cannot be opened.
+  const std::vector<EmittedFile> files{{"test_ctl.hpp", "new\n"}, {"missing/b.hpp", "new b\n"}};
+  CHECK_THROWS_WITH_AS(WriteFilesAtomically(out.string(), files),
+                       doctest::Contains(("WriteFilesAtomically(): writing \"" + (parent / "out.tmp-").string()).c_str()), std::runtime_error);
+  CHECK(Contents(out) == before);
+  CHECK_MESSAGE(Leftovers(parent, out).empty(), Leftovers(parent, out));
+  // Without an earlier folder none appears.
+  fs::remove_all(out);
+  CHECK_THROWS_AS(WriteFilesAtomically(out.string(), files), std::runtime_error);
+  CHECK_FALSE(fs::exists(out));
+  CHECK_MESSAGE(fs::is_empty(parent), Leftovers(parent, out));
+  fs::remove_all(parent);
+}
+
+TEST_CASE("Write: a successful write replaces an existing folder completely, with or without a trailing slash") {
+  const std::vector<EmittedFile> files{{"test_ctl.hpp", "// new hpp\n"}, {"test_ctl.cpp", "// new cpp\n"}};
+  const std::map<std::string, std::string> expected{{"test_ctl.hpp", "// new hpp\n"}, {"test_ctl.cpp", "// new cpp\n"}};
+  for (const std::string suffix : {"", "/"}) {
+    CAPTURE(suffix);
+    const fs::path parent = ScratchFolder(), out = parent / "out";
+    PopulateOldOutput(out);
+    WriteFilesAtomically(out.string() + suffix, files);
+    CHECK(Contents(out) == expected);  // sub/keep.txt and empty.txt are gone, test_ctl.hpp replaced
+    CHECK_MESSAGE(Leftovers(parent, out).empty(), Leftovers(parent, out));
+    fs::remove_all(out);  // and into a folder that does not exist yet
+    WriteFilesAtomically(out.string() + suffix, files);
+    CHECK(Contents(out) == expected);
+    CHECK_MESSAGE(Leftovers(parent, out).empty(), Leftovers(parent, out));
+    fs::remove_all(parent);
+  }
+}
+
+TEST_CASE("Write: an --out that is a file, or an emitted path outside the folder, is rejected before anything is written") {
+  const fs::path parent = ScratchFolder(), out = parent / "out";
+  std::ofstream(out, std::ios::binary) << "not a folder\n";
+  CHECK_THROWS_WITH_AS(WriteFilesAtomically(out.string(), {{"a.hpp", "a\n"}}),
+                       doctest::Contains(("\"" + out.string() + "\" exists and is not a folder. Fix: ").c_str()), std::runtime_error);
+  CHECK(fs::is_regular_file(out));
+  CHECK(Leftovers(parent, out).empty());
+  fs::remove(out);
+  for (const std::string bad : {"../escape.hpp", "/tmp/escape.hpp", "", "sub/../../escape.hpp"}) {
+    CAPTURE(bad);
+    PopulateOldOutput(out);
+    const auto before = Contents(out);
+    CHECK_THROWS_WITH_AS(WriteFilesAtomically(out.string(), {{"a.hpp", "a\n"}, {bad, "x\n"}}),
+                         doctest::Contains(("WriteFilesAtomically(): file 2 has the path \"" + bad + "\"").c_str()),
+                         std::invalid_argument);
+    CHECK(Contents(out) == before);
+    CHECK_MESSAGE(Leftovers(parent, out).empty(), Leftovers(parent, out));
+    fs::remove_all(out);
+  }
+  fs::remove_all(parent);
 }
 
 }  // namespace
