@@ -122,7 +122,7 @@ class SpecReader {
     const int n = static_cast<int>(signals.size());
     Eigen::VectorXd v = Eigen::VectorXd::Constant(n, missing);
     if (node.is_number() && allow_scalar) {
-      v.setConstant(Number(node, field, ""));
+      v.setConstant(Number(node, field, "use a finite number"));
       return v;
     }
     if (const toml::array* array = node.as_array()) {
@@ -179,7 +179,7 @@ class SpecReader {
                               const std::string& what) const {
     const toml::array* array = node.as_array();
     if (array == nullptr) Fail(path_, field, fmt::format("expected an array of {} names, got {}", what, Describe(node)),
-                               fmt::format("write e.g. {} = [\"{}\"]", field, signals.front().name));
+                               fmt::format("write e.g. {} = [\"{}\"]", field.substr(field.rfind('.') + 1), signals.front().name));
     std::vector<int> indices;
     for (size_t i = 0; i < array->size(); ++i) {
       const toml::node& item = *array->get(i);
@@ -292,7 +292,7 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   spec.thruster_time_constant = r.Number(model_table, "model", "thruster_time_constant", &no_lag,
                                          "give the thrusters' first-order time constant in seconds, e.g. 0.1");
   if (spec.thruster_time_constant < 0.0) {
-    Fail(path, "[model].thruster_time_constant", fmt::format("must be positive, got {}", spec.thruster_time_constant),
+    Fail(path, "[model].thruster_time_constant", fmt::format("must be non-negative (0: ideal thrusters), got {}", spec.thruster_time_constant),
          "give the time constant in seconds, or drop the key for ideal thrusters");
   }
   ModelAdapter model;
@@ -368,9 +368,14 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     r.RejectUnknownKeys(*inputs, "inputs", {"lower", "upper", "disabled", "rate_limit"});
     if (const toml::node* n = inputs->get("rate_limit")) {
       spec.rate_limit = r.SignalVector(*n, "[inputs].rate_limit", model.inputs, true, 0.0, "input");
-      if (!(spec.rate_limit.array() > 0.0).all()) {
-        Fail(path, "[inputs].rate_limit", fmt::format("every rate limit must be positive, got [{}]", fmt::join(spec.rate_limit, ", ")),
-             "give the largest thrust change per sample, e.g. rate_limit = 25.0");
+      for (int i = 0; i < nu; ++i) {
+        const std::string& name = model.inputs[static_cast<size_t>(i)].name;
+        if (!(spec.rate_limit(i) > 0.0)) {
+          const bool unlisted = n->is_table() && !n->as_table()->contains(name);
+          Fail(path, "[inputs].rate_limit", fmt::format("the rate limit of {} must be positive, got {}{}", name, spec.rate_limit(i),
+                                                        unlisted ? " (not listed in the table)" : ""),
+               "give the largest thrust change per sample for every input, e.g. rate_limit = 25.0");
+        }
       }
     }
     if (const toml::node* n = inputs->get("lower")) spec.input_lower = r.SignalVector(*n, "[inputs].lower", model.inputs, true, 0.0, "input");
@@ -419,14 +424,20 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     spec.state_noise = variance("state_noise", model.states, 1e-8);
     spec.disturbance_noise = variance("disturbance_noise", estimated, 1.0);
     spec.measurement_noise = variance("measurement_noise", model.states, 1e-8);
-    if ((spec.state_noise.array() < 0.0).any()) Fail(path, "[offset_free].state_noise", "variances must be non-negative", "use values >= 0");
-    if (!(spec.disturbance_noise.array() > 0.0).all()) {
-      Fail(path, "[offset_free].disturbance_noise", "variances must be positive (a zero variance freezes the estimate)",
-           "use values > 0, e.g. 1.0");
-    }
-    if (!(spec.measurement_noise.array() > 0.0).all()) {
-      Fail(path, "[offset_free].measurement_noise", "variances must be positive", "use values > 0, e.g. 1e-8");
-    }
+    auto check = [&](const char* key, const Eigen::VectorXd& v, const std::vector<Signal>& signals, bool zero_allowed,
+                     const char* why, const char* fix) {
+      for (int i = 0; i < static_cast<int>(v.size()); ++i) {
+        if (zero_allowed ? v(i) >= 0.0 : v(i) > 0.0) continue;
+        Fail(path, fmt::format("[offset_free].{}", key),
+             fmt::format("the variance of {} must be {}, got {}{}", signals[static_cast<size_t>(i)].name,
+                         zero_allowed ? "non-negative" : "positive", v(i), why),
+             fix);
+      }
+    };
+    check("state_noise", spec.state_noise, model.states, true, "", "use values >= 0, e.g. 1e-8");
+    check("disturbance_noise", spec.disturbance_noise, estimated, false, " (a zero variance freezes the estimate)",
+          "use values > 0, e.g. 1.0");
+    check("measurement_noise", spec.measurement_noise, model.states, false, "", "use values > 0, e.g. 1e-8");
   }
 
   // [solver]

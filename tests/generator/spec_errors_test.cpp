@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -206,6 +207,160 @@ TEST_CASE("Spec error: a horizon whose arrays pass the size limit is rejected") 
   const std::string m = GenerateError(Replace(kValidSpec, "steps = 10", "steps = 41"));
   CHECK(m.find("N = 41 gives 246 decision variables") != std::string::npos);
   CHECK(m.find("at most 40 steps") != std::string::npos);
+}
+
+// Each case below: its field, the bad value and the fix, in its own message.
+void CheckMessage(const std::string& m, std::initializer_list<const char*> parts) {
+  CAPTURE(m);
+  CHECK(m.rfind("bad.toml: ", 0) == 0);
+  for (const char* part : parts) CHECK_MESSAGE(m.find(part) != std::string::npos, part);
+}
+
+TEST_CASE("Spec error: [solver] iteration caps outside [0, 100000] are rejected") {
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_newton_iterations = -1\n"),
+               {"[solver].max_newton_iterations: must be in [0, 100000], got -1", "Fix: use e.g. 80"});
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_gradient_iterations = 100001\n"),
+               {"[solver].max_gradient_iterations: must be in [0, 100000], got 100001", "Fix: use e.g. 300"});
+}
+
+TEST_CASE("Spec error: a [solver] iteration cap that is not an integer is rejected") {
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_newton_iterations = 80.5\n"),
+               {"[solver].max_newton_iterations: expected an integer, got 80.5", "Fix: give a count, e.g. 80"});
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_gradient_iterations = \"300\"\n"),
+               {"[solver].max_gradient_iterations: expected an integer, got '300'", "Fix: give a count, e.g. 300"});
+}
+
+TEST_CASE("Spec error: a [solver] tolerance that is not positive is rejected") {
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\ntolerance = 0.0\n"),
+               {"[solver].tolerance: must be positive, got 0", "Fix: use e.g. 1e-6"});
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\ntolerance = -1e-6\n"),
+               {"[solver].tolerance: must be positive, got -1e-06"});
+}
+
+TEST_CASE("Spec error: a [solver] tolerance that is not a finite number is rejected") {
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\ntolerance = inf\n"),
+               {"[solver].tolerance: expected a finite number, got inf", "Fix: give a tolerance in input units, e.g. 1e-6"});
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\ntolerance = \"1e-6\"\n"),
+               {"[solver].tolerance: expected a number, got '1e-6'", "Fix: give a tolerance"});
+}
+
+TEST_CASE("Spec error: an unknown [solver] key lists the allowed ones") {
+  CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_iterations = 80\n"),
+               {"[solver].max_iterations: unknown key", "max_newton_iterations, max_gradient_iterations, tolerance"});
+}
+
+TEST_CASE("Spec error: a negative rate_limit names the input and the value") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = -5.0")),
+               {"[inputs].rate_limit: the rate limit of F1 must be positive, got -5", "Fix: give the largest thrust change per sample"});
+}
+
+TEST_CASE("Spec error: a zero rate_limit entry names its input") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = [25, 25, 0, 25, 25, 25]")),
+               {"[inputs].rate_limit: the rate limit of F3 must be positive, got 0", "e.g. rate_limit = 25.0"});
+}
+
+TEST_CASE("Spec error: a rate_limit table that leaves out an input says so") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = { F1 = 25, F3 = 25 }")),
+               {"[inputs].rate_limit: the rate limit of F2 must be positive, got 0 (not listed in the table)", "for every input"});
+}
+
+TEST_CASE("Spec error: a rate_limit of the wrong dimension says how many values are expected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = [25, 25, 25]")),
+               {"[inputs].rate_limit: expected 6 numbers, one per input (F1 F2 F3 F4 F5 F6), got 3", "Fix: give exactly 6 values"});
+}
+
+TEST_CASE("Spec error: a non-finite rate_limit is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = nan")),
+               {"[inputs].rate_limit: expected a finite number, got nan", "Fix: use a finite number"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = [25, 25, inf, 25, 25, 25]")),
+               {"[inputs].rate_limit[2]: expected a finite number, got inf", "Fix: use a finite number"});
+}
+
+TEST_CASE("Spec error: a rate_limit that is neither number, array nor table, or names an unknown input, is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = \"fast\"")),
+               {"[inputs].rate_limit: expected a number, an array of 6 numbers or a table keyed by input name, got 'fast'",
+                "Fix: see docs/spec.md"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "upper = 50.0", "upper = 50.0\nrate_limit = { F7 = 25 }")),
+               {"[inputs].rate_limit.F7: unknown input name", "Fix: use one of: F1 F2 F3 F4 F5 F6"});
+}
+
+TEST_CASE("Spec error: an unknown scalar type is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "name = \"test_ctl\"", "name = \"test_ctl\"\nscalar = \"half\"")),
+               {"[controller].scalar: \"half\" is not a scalar type", "Fix: use \"double\" or \"float\""});
+  CheckMessage(GenerateError(Replace(kValidSpec, "name = \"test_ctl\"", "name = \"test_ctl\"\nscalar = 32")),
+               {"[controller].scalar: expected a string, got 32", "Fix: quote the value"});
+}
+
+TEST_CASE("Spec error: a negative thruster_time_constant is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "name = \"koch2017\"", "name = \"koch2017\"\nthruster_time_constant = -0.1")),
+               {"[model].thruster_time_constant: must be non-negative (0: ideal thrusters), got -0.1",
+                "Fix: give the time constant in seconds, or drop the key for ideal thrusters"});
+}
+
+TEST_CASE("Spec error: a thruster_time_constant that is not a finite number is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "name = \"koch2017\"", "name = \"koch2017\"\nthruster_time_constant = nan")),
+               {"[model].thruster_time_constant: expected a finite number, got nan", "Fix: give the thrusters' first-order time constant"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "name = \"koch2017\"", "name = \"koch2017\"\nthruster_time_constant = \"0.1 s\"")),
+               {"[model].thruster_time_constant: expected a number, got '0.1 s'", "e.g. 0.1"});
+}
+
+TEST_CASE("Spec error: an unknown [preview] channel lists the known ones") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "[\"w1\", \"w5\"]", "[\"w1\", \"w9\"]")),
+               {"[preview].channels[1]: unknown disturbance \"w9\"", "Fix: use one of: w1 w2 w3 w4 w5 w6"});
+}
+
+TEST_CASE("Spec error: a [preview] channel listed twice is rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "[\"w1\", \"w5\"]", "[\"w5\", \"w5\"]")),
+               {"[preview].channels[1]: \"w5\" is listed twice", "Fix: list each name once"});
+}
+
+TEST_CASE("Spec error: [preview] channels that are not an array of names are rejected") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "[\"w1\", \"w5\"]", "\"w1\"")),
+               {"[preview].channels: expected an array of disturbance names, got 'w1'", "Fix: write e.g. channels = [\"w1\"]"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "[\"w1\", \"w5\"]", "[\"w1\", 5]")),
+               {"[preview].channels[1]: expected a disturbance name, got 5", "Fix: use one of: w1"});
+}
+
+const std::string kOffsetFree = std::string(kValidSpec) + "[offset_free]\nchannels = [\"w1\", \"w3\"]\n";
+
+TEST_CASE("Spec: the offset-free base spec generates") { CHECK(GenerateError(kOffsetFree).empty()); }
+
+TEST_CASE("Spec error: [offset_free] with no channel is rejected") {
+  CheckMessage(GenerateError(Replace(kOffsetFree, "[\"w1\", \"w3\"]", "[]")),
+               {"[offset_free].channels: no channel listed", "Fix: list the disturbance channels to estimate, or drop [offset_free]"});
+}
+
+TEST_CASE("Spec error: an unknown or repeated [offset_free] channel is rejected") {
+  CheckMessage(GenerateError(Replace(kOffsetFree, "[\"w1\", \"w3\"]", "[\"w1\", \"wind\"]")),
+               {"[offset_free].channels[1]: unknown disturbance \"wind\"", "Fix: use one of: w1 w2 w3 w4 w5 w6"});
+  CheckMessage(GenerateError(Replace(kOffsetFree, "[\"w1\", \"w3\"]", "[\"w3\", \"w3\"]")),
+               {"[offset_free].channels[1]: \"w3\" is listed twice", "Fix: list each name once"});
+}
+
+TEST_CASE("Spec error: a negative [offset_free] state_noise names the state and the value") {
+  CheckMessage(GenerateError(kOffsetFree + "state_noise = { theta = -1e-8 }\n"),
+               {"[offset_free].state_noise: the variance of theta must be non-negative, got -1e-08", "Fix: use values >= 0"});
+}
+
+TEST_CASE("Spec error: a zero [offset_free] disturbance_noise names the channel") {
+  CheckMessage(GenerateError(kOffsetFree + "disturbance_noise = [1.0, 0.0]\n"),
+               {"[offset_free].disturbance_noise: the variance of w3 must be positive, got 0 (a zero variance freezes the estimate)",
+                "Fix: use values > 0, e.g. 1.0"});
+}
+
+TEST_CASE("Spec error: an [offset_free] disturbance_noise with one value per model channel, not per estimated one, is rejected") {
+  CheckMessage(GenerateError(kOffsetFree + "disturbance_noise = [1, 1, 1, 1, 1, 1]\n"),
+               {"[offset_free].disturbance_noise: expected 2 numbers, one per signal (w1 w3), got 6", "Fix: give exactly 2 values"});
+}
+
+TEST_CASE("Spec error: a zero [offset_free] measurement_noise names the state") {
+  CheckMessage(GenerateError(kOffsetFree + "measurement_noise = 0.0\n"),
+               {"[offset_free].measurement_noise: the variance of u must be positive, got 0", "Fix: use values > 0, e.g. 1e-8"});
+}
+
+TEST_CASE("Spec error: an unknown [offset_free] key lists the allowed ones") {
+  CheckMessage(GenerateError(kOffsetFree + "process_noise = 1.0\n"),
+               {"[offset_free].process_noise: unknown key", "channels, state_noise, disturbance_noise, measurement_noise"});
 }
 
 TEST_CASE("Spec error: a spec file that does not exist is named") {
