@@ -51,7 +51,7 @@ TEST_CASE("Arm scenario: without preview the MPC holds the stowed arm at the lin
   CHECK(none.metrics.max_abs_thrust_n < 30.0);
 }
 
-TEST_CASE("Arm scenario: full preview beats PILIM, which beats no preview; offset-free MPC and PILIM return to the origin") {
+TEST_CASE("Arm scenario: full preview beats PILIM, which beats no preview, and offset-free MPC and PILIM return to the origin") {
   const RunResult full = Run(ControllerKind::kMpc, 1.0);
   const RunResult none = Run(ControllerKind::kMpc, 0.0);
   const RunResult pilim = Run(ControllerKind::kPilim, 0.0);
