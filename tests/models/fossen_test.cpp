@@ -133,13 +133,27 @@ TEST_CASE("models/fossen: C_RB(nu) nu of a rigid body is Newton-Euler about the 
 }
 
 TEST_CASE("models/fossen: nu^T D(nu) nu >= 0 (damping dissipates)") {
-  const Model model(GeneralVehicle());
+  const FossenParameters<4> p = GeneralVehicle();
+  const Model model(p);
+  // sym(D_l): diagonal 10 15 20 1 1.5 1.2, (0, 5) = 0.1: smallest eigenvalue 1 (roll, uncoupled).
+  const double lambda_min =
+      Eigen::SelfAdjointEigenSolver<Matrix6d>(0.5 * (p.linear_damping + p.linear_damping.transpose())).eigenvalues().minCoeff();
+  REQUIRE(lambda_min == doctest::Approx(1.0).epsilon(1e-12));
   std::mt19937 rng(11);
   for (int k = 0; k < 200; ++k) {
     const Vector6d nu = RandomVector(rng, 3.0);
-    CHECK(nu.dot(model.DampingMatrix<double>(nu) * nu) >= 0.0);
+    // At least the linear part's: nu^T D_l nu >= lambda_min(sym D_l) |nu|^2 (the quadratic part adds
+    // sum d_q |nu_i|^3 >= 0); sums of six O(100) products, so 1e-12 relative covers the rounding.
+    CHECK(nu.dot(model.DampingMatrix<double>(nu) * nu) >= (1.0 - 1e-12) * lambda_min * nu.squaredNorm());
+    // D(nu) nu entry by entry: D_l nu + d_q |nu| nu (the form Derivative uses).
+    const Vector6d expected = p.linear_damping * nu + p.quadratic_damping.cwiseProduct(nu.cwiseAbs()).cwiseProduct(nu);
+    CHECK((model.DampingMatrix<double>(nu) * nu - expected).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()));
   }
-  CHECK(Vector6d::Zero().dot(model.DampingMatrix<double>(Vector6d::Zero()) * Vector6d::Zero()) == 0.0);
+  // By hand at nu = (1, 0, 0, 0, 0, -1): nu^T D_l nu = D00 + D55 - D05 - D50 = 10 + 1.2 - 0.5 + 0.3 = 11,
+  // plus d_q,u + d_q,r = 50 + 0.9; decimal inputs, a handful of roundings: 1e-14 relative.
+  Vector6d surge_yaw;
+  surge_yaw << 1, 0, 0, 0, 0, -1;
+  CHECK(surge_yaw.dot(model.DampingMatrix<double>(surge_yaw) * surge_yaw) == doctest::Approx(61.9).epsilon(1e-14));
 }
 
 TEST_CASE("models/fossen: g(eta) = 0 upright when W = B and the CG is directly under the CB") {

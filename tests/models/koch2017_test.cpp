@@ -89,9 +89,21 @@ Eigen::Matrix3d RotationBodyToNed(double roll, double pitch, double yaw) {
 }  // namespace
 
 TEST_CASE("models/koch2017: the trim thrust F5 = F6 = 0.2/(2*3.4e-3) holds the level vehicle still") {
-  // (A.4): 3.4e-3 (F5 + F6) = 0.2 cosφ cosθ at rest and level; (A.6): F5 = F6 gives no pitch moment.
+  // (A.4) at rest and level: dw/dt = 3.4e-3 (F5 + F6) - 0.2 cosφ cosθ; (A.6): F5 = F6 gives no
+  // pitch moment. The model's heave row with F5 = F6 = t is affine in t: its value at t = 0 and its
+  // slope from t = 0 to 1 must be the printed -0.2 and 2 * 3.4e-3, and its root the trim. Rounding:
+  // a few ulp of the 0.2 term (3e-17 each), 1e-14 of the 6.8e-3 slope; tolerance 1e-12 relative.
   const double trim = 0.2 / (2.0 * 3.4e-3);
-  CHECK(trim == doctest::Approx(29.41).epsilon(1e-3));
+  const auto heave_rate = [](double t) {
+    Input f = Input::Zero();
+    f(4) = t;
+    f(5) = t;
+    return Koch2017{}.Derivative(State::Zero().eval(), f, Disturbance::Zero().eval())(Koch2017::kHeave);
+  };
+  const double intercept = heave_rate(0.0), slope = heave_rate(1.0) - intercept;
+  CHECK(intercept == doctest::Approx(-0.2).epsilon(1e-12));
+  CHECK(slope == doctest::Approx(2.0 * 3.4e-3).epsilon(1e-12));
+  CHECK(-intercept / slope == doctest::Approx(trim).epsilon(1e-12));
   Input thrust = Input::Zero();
   thrust(4) = trim;
   thrust(5) = trim;
