@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include "campaign.hpp"
 
@@ -66,7 +69,7 @@ TEST_CASE("Campaign file: errors name the file, the field, the value and the fix
   CHECK(ParseShard("2/5").count == 5);
 }
 
-TEST_CASE("Campaign runs: numbered case, scenario, controller, seed; the controllers share each seed's draws") {
+TEST_CASE("Campaign runs: numbered case, scenario, controller, seed, and the controllers share each seed's draws") {
   const Campaign c = ParseCampaignText(kSmall, "small.toml");
   REQUIRE(c.TotalRuns() == 2 * 1 * 2 * 2);
   const CampaignRun mpc = MakeCampaignRun(c, 4 + 1), pilim = MakeCampaignRun(c, 4 + 2 + 1);  // case "mixed", seed index 1
@@ -86,7 +89,7 @@ TEST_CASE("Campaign runs: numbered case, scenario, controller, seed; the control
   CHECK(MakeCampaignRun(c, 0).spec.faults.failed_thruster == -1);
 }
 
-TEST_CASE("Campaign faults: a one-sample delay and a failed heave thruster degrade the loop; zero noise changes nothing") {
+TEST_CASE("Campaign faults: a one-sample delay and a failed heave thruster degrade the loop, zero noise changes nothing") {
   RunSpec nominal{PitchScenario(), ControllerKind::kMpc, 1.0, 1000};
   nominal.scenario.duration = 12.0;
   const RunMetrics base = RunClosedLoop(nominal).metrics;
@@ -116,39 +119,88 @@ TEST_CASE("Campaign faults: a one-sample delay and a failed heave thruster degra
   CHECK(a > base.peak_abs_theta_deg);
 }
 
-TEST_CASE("Campaign shards: two shards on one thread each merge into the unsharded two-thread campaign") {
-  const Campaign c = ParseCampaignText(kSmall, "small.toml");
+// kSmall plus a case with every random draw: parameter spread, sensor noise, a thruster drawn per
+// run and the delay.
+const std::string kDrawn = std::string(kSmall) + R"(
+[[case]]
+name = "drawn"
+parameter_spread = 0.2
+noise = { position_m = 0.02, depth_m = 0.02, angle_deg = 0.5, velocity_mps = 0.02, rate_radps = 0.002 }
+failed_thruster = "random"
+measurement_delay = 0.2
+)";
+
+// The lines of a campaign CSV, split into fields.
+std::vector<std::vector<std::string>> CsvFields(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream text(line);
+    for (std::string field; std::getline(text, field, ',');) fields.push_back(field);
+    lines.push_back(fields);
+  }
+  return lines;
+}
+
+TEST_CASE("Campaign shards: three shards on one or two threads merge into the unsharded campaign, every field equal but CPU time") {
+  const Campaign c = ParseCampaignText(kDrawn, "drawn.toml");
+  REQUIRE(c.TotalRuns() == 3 * 1 * 2 * 2);
   const auto all = RunCampaign(c, Shard{0, 1}, 2, nullptr);
-  auto a = RunCampaign(c, Shard{0, 2}, 1, nullptr);
-  const auto b = RunCampaign(c, Shard{1, 2}, 1, nullptr);
-  CHECK(a.size() == 4);
-  CHECK(b.size() == 4);
+  std::vector<std::vector<CampaignRow>> shards;
+  for (long i = 0; i < 3; ++i) shards.push_back(RunCampaign(c, Shard{i, 3}, i == 1 ? 2 : 1, nullptr));
+  for (const auto& shard : shards) CHECK(shard.size() == 4);
   const auto dir = std::filesystem::temp_directory_path() / ("holdfast_campaign_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  WriteCampaignCsv((dir / "runs-0-of-2.csv").string(), a);
-  WriteCampaignCsv((dir / "runs-1-of-2.csv").string(), b);
-  auto rows = ReadCampaignCsv((dir / "runs-0-of-2.csv").string());
-  const auto second = ReadCampaignCsv((dir / "runs-1-of-2.csv").string());
-  rows.insert(rows.end(), second.begin(), second.end());
+  std::vector<CampaignRow> rows;
+  for (size_t i = 0; i < shards.size(); ++i) {
+    const std::string path = (dir / ("runs-" + std::to_string(i) + "-of-3.csv")).string();
+    WriteCampaignCsv(path, shards[i]);
+    const auto read = ReadCampaignCsv(path);
+    rows.insert(rows.end(), read.begin(), read.end());
+  }
   const auto merged = MergeCampaignRows(rows);
   REQUIRE(merged.size() == all.size());
-  for (size_t i = 0; i < all.size(); ++i) {
-    CAPTURE(i);
-    CHECK(merged[i].run_index == all[i].run_index);
-    CHECK(merged[i].seed == all[i].seed);
-    CHECK(merged[i].success == all[i].success);
-    CHECK(merged[i].peak_angle_deg == all[i].peak_angle_deg);  // shortest round-trip text: exact
-    CHECK(merged[i].peak_position_m == all[i].peak_position_m);
-    CHECK(merged[i].damping == all[i].damping);
+  // Every column of runs.csv, as the CSV carries it (shortest round-trip numbers: exact), through
+  // the shards' write, read and merge against the unsharded rows written directly.
+  WriteCampaignCsv((dir / "merged.csv").string(), merged);
+  WriteCampaignCsv((dir / "all.csv").string(), all);
+  const auto merged_csv = CsvFields(dir / "merged.csv"), all_csv = CsvFields(dir / "all.csv");
+  REQUIRE(all_csv.size() == all.size() + 1);
+  REQUIRE(merged_csv.size() == all_csv.size());
+  const std::vector<std::string>& header = all_csv.front();
+  REQUIRE(header.size() == 43);
+  size_t compared = 0;
+  for (size_t line = 1; line < all_csv.size(); ++line) {
+    REQUIRE(all_csv[line].size() == header.size());
+    REQUIRE(merged_csv[line].size() == header.size());
+    for (size_t column = 0; column < header.size(); ++column) {
+      if (header[column] == "step_cpu_us_max") continue;  // thread CPU time: not deterministic
+      CAPTURE(line);
+      CAPTURE(header[column]);
+      CHECK(merged_csv[line][column] == all_csv[line][column]);
+      ++compared;
+    }
   }
+  CHECK(compared == all.size() * (header.size() - 1));
+  // The drawn case has noise, a drawn thruster and drawn parameters, and its draws differ between
+  // the seed indices (runs 8, 9: mpc, seeds 0 and 1), so the comparison above covers the streams.
+  CHECK(all[8].noise);
+  CHECK(all[8].failed_thruster >= 0);
+  CHECK(all[8].seed != all[9].seed);
+  CHECK(all[8].damping != all[9].damping);
+  CHECK(all[8].peak_angle_deg != all[9].peak_angle_deg);
   // The nominal case holds station within the default bounds; the mixed case has drawn faults.
   CHECK(all[0].success);
   CHECK(all[4].failed_thruster == 2);
 
   // A missing shard and a repeated one are errors that say which runs.
-  CHECK_THROWS_WITH_AS(MergeCampaignRows(a), doctest::Contains("4 of 8 runs are missing (runs 1, 3, 5, 7)"), std::invalid_argument);
+  auto a = shards[0];
+  CHECK_THROWS_WITH_AS(MergeCampaignRows(a), doctest::Contains("8 of 12 runs are missing (runs 1, 2, 4, 5, 7, 8, 10, 11)"),
+                       std::invalid_argument);
   a.push_back(a.front());
-  a.insert(a.end(), b.begin(), b.end());
+  a.insert(a.end(), shards[1].begin(), shards[1].end());
+  a.insert(a.end(), shards[2].begin(), shards[2].end());
   CHECK_THROWS_WITH_AS(MergeCampaignRows(a), doctest::Contains("1 run(s) appear twice (runs 0)"), std::invalid_argument);
   std::filesystem::remove_all(dir);
 }
