@@ -7,6 +7,10 @@
 # Tests: targets_package_<t>, targets_image_<t>, targets_symbols_<t>, targets_run_<t>_<controller>
 # for t in host m7 m4 armhf aarch64; targets_float_vs_double, targets_consumer, targets_report.
 # A target whose cross tools are absent gets one targets_<t>_skipped test that says so (SKIPPED).
+# targets_clean, the fixture of every test that writes or reads results, empties the results
+# folder and starts a new run id first in each ctest invocation: the report reads only this run's
+# results, expects every result of each target that started (expected.json: the configured
+# targets), and is SKIPPED, not passed, when a target was skipped or not run.
 
 find_package(Python3 COMPONENTS Interpreter)
 
@@ -53,6 +57,9 @@ set(holdfast_tools_aarch64 aarch64-linux-gnu-gcc aarch64-linux-gnu-g++ aarch64-l
 
 set(holdfast_environment HOLDFAST_CMAKE=${CMAKE_COMMAND})
 set(holdfast_result_tests "")  # the report runs after them (DEPENDS: it reports failed runs too)
+set(holdfast_expected "")      # expected.json entries, one per target
+add_test(NAME targets_clean COMMAND ${holdfast_py} clean --results ${holdfast_results})
+set_tests_properties(targets_clean PROPERTIES FIXTURES_SETUP targets_results)
 foreach(t host m7 m4 armhf aarch64)
   set(missing "")
   foreach(tool ${holdfast_tools_${t}})
@@ -67,19 +74,22 @@ foreach(t host m7 m4 armhf aarch64)
              COMMAND ${holdfast_py} skip --tools ${holdfast_tools_${t}}
                      --reason "target ${t}: ${missing_text} not found (scripts/setup --cross installs them)")
     set_tests_properties(targets_${t}_skipped PROPERTIES SKIP_RETURN_CODE 77)
+    list(APPEND holdfast_expected "\"${t}\": {\"skipped\": \"${missing_text} not found\"}")
     continue()
   endif()
 
   set(controllers ${holdfast_controllers_${t}})
   list(JOIN controllers "," controllers_arg)
+  list(JOIN controllers "\", \"" controllers_json)
+  list(APPEND holdfast_expected "\"${t}\": {\"controllers\": [\"${controllers_json}\"]}")
   set(work ${holdfast_work}/${t})
   # Only the controllers the target runs are built and installed (install components), to keep
   # the compile time down as controllers are added; `targets.py package --all` builds them all.
   add_test(NAME targets_package_${t}
            COMMAND ${holdfast_py} package --target ${t} --source ${PROJECT_SOURCE_DIR} --build ${work}/package
-                   --prefix ${work}/prefix --controllers ${controllers_arg})
-  set_tests_properties(targets_package_${t} PROPERTIES FIXTURES_SETUP targets_package_${t} PROCESSORS 2
-                       TIMEOUT 900 ENVIRONMENT "${holdfast_environment}")
+                   --prefix ${work}/prefix --controllers ${controllers_arg} --results ${holdfast_results})
+  set_tests_properties(targets_package_${t} PROPERTIES FIXTURES_SETUP targets_package_${t} FIXTURES_REQUIRED targets_results
+                       PROCESSORS 2 TIMEOUT 900 ENVIRONMENT "${holdfast_environment}")
   add_test(NAME targets_image_${t}
            COMMAND ${holdfast_py} image --target ${t} --source ${CMAKE_CURRENT_SOURCE_DIR}/firmware
                    --toolchains ${PROJECT_SOURCE_DIR}/cmake/toolchains --build ${work}/images --prefix ${work}/prefix
@@ -89,11 +99,11 @@ foreach(t host m7 m4 armhf aarch64)
   add_test(NAME targets_symbols_${t}
            COMMAND ${holdfast_py} symbols --target ${t} --prefix ${work}/prefix --images ${work}/images
                    --package-build ${work}/package --results ${holdfast_results})
-  set_tests_properties(targets_symbols_${t} PROPERTIES FIXTURES_REQUIRED targets_image_${t})
+  set_tests_properties(targets_symbols_${t} PROPERTIES FIXTURES_REQUIRED "targets_image_${t};targets_results")
   list(APPEND holdfast_result_tests targets_symbols_${t})
   foreach(c ${controllers})
     set(reference "")
-    set(fixtures targets_image_${t})
+    set(fixtures targets_image_${t} targets_results)
     if(NOT t STREQUAL "host")
       set(reference --reference ${holdfast_results}/host_${c}.txt)
       list(APPEND fixtures targets_reference_${c})
@@ -113,7 +123,7 @@ endforeach()
 if(TEST targets_run_host_koch2017_float)
   add_test(NAME targets_float_vs_double COMMAND ${holdfast_py} float --results ${holdfast_results})
   set_tests_properties(targets_float_vs_double PROPERTIES
-                       FIXTURES_REQUIRED "targets_reference_koch2017;targets_reference_koch2017_float")
+                       FIXTURES_REQUIRED "targets_reference_koch2017;targets_reference_koch2017_float;targets_results")
   list(APPEND holdfast_result_tests targets_float_vs_double)
   # A firmware project of its own, against the installed host package.
   add_test(NAME targets_consumer
@@ -124,6 +134,16 @@ if(TEST targets_run_host_koch2017_float)
   # The docs/targets.md table, in the build tree (scripts/targets copies it into docs/), and the
   # acceptance targets: heap/exception symbols, stack, time at the caps, float vs double.
   add_test(NAME targets_report
-           COMMAND ${holdfast_py} report --results ${holdfast_results} --out ${CMAKE_CURRENT_BINARY_DIR}/targets.md --check)
-  set_tests_properties(targets_report PROPERTIES DEPENDS "${holdfast_result_tests}")
+           COMMAND ${holdfast_py} report --results ${holdfast_results} --expected ${CMAKE_CURRENT_BINARY_DIR}/expected.json
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/targets.md --check)
+  set_tests_properties(targets_report PROPERTIES DEPENDS "${holdfast_result_tests}" FIXTURES_REQUIRED targets_results
+                       SKIP_RETURN_CODE 77)
 endif()
+list(JOIN holdfast_expected ",\n  " holdfast_expected)
+if(TEST targets_float_vs_double)
+  set(holdfast_expect_float true)
+else()
+  set(holdfast_expect_float false)
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/expected.json
+     "{\"targets\": {\n  ${holdfast_expected}\n},\n \"float_vs_double\": ${holdfast_expect_float}}\n")

@@ -18,8 +18,13 @@ def _steps(r, *sets):
     return [s for s in r["steps"] if s["set"] in sets and "instructions" in s]
 
 
-def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance, flags, source):
-    misses = []
+def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance, flags, source, misses=(), skipped=None,
+           not_run=()):
+    """The document and the list of missed targets (`misses` first: results the run lacks).
+    `skipped`: {target: reason} of targets whose tools are absent; `not_run`: configured targets
+    (and "float_vs_double") whose checks did not run."""
+    misses = list(misses)
+    skipped = skipped or {}
     order = [(t, c) for t in targets for c in ("koch2017", "koch2017_float") if (t, c) in results]
     out = []
     w = out.append
@@ -209,9 +214,12 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
             w("it never runs for these sizes, but malloc and free are linked, and on bare metal newlib's malloc then")
             w("needs `_sbrk`. Writing such a product as `.lazyProduct()` (coefficient-wise, no temporary) or over")
             w("fixed-size blocks removes the reference.\n")
-    not_run = [t for t in targets if not any(k[0] == t for k in results)]
+    if skipped:
+        w("Skipped (tools absent): " + "; ".join(f"{targets[t].title if t in targets else t}: {r}"
+                                                 for t, r in skipped.items()) + ".\n")
     if not_run:
-        w("Not run here (tools absent, the checks were skipped): " + ", ".join(targets[t].title for t in not_run) + ".\n")
+        w("Not run in this run (configured, but their checks were not run): " +
+          "; ".join(targets[t].title if t in targets else t for t in not_run) + ".\n")
 
     # ---- tools
     tools = sorted({(r.get("compiler"), r.get("emulator")) for r in results.values()}, key=str)
@@ -253,7 +261,9 @@ runs only those and writes this file. Per target `t` in `host m7 m4 armhf aarch6
 4. `targets_symbols_<t>`: the symbol check above.
 
 Then `targets_float_vs_double`, `targets_consumer` (examples/firmware_consumer built and run against the installed
-host package) and `targets_report` (these tables; fails on a missed target).
+host package) and `targets_report` (these tables; fails on a missed target or on a result the run lacks, and is
+skipped, not passed, when a target was skipped or not run). `targets_clean` runs first in every ctest invocation:
+it empties the results and starts a run id that every result carries, and the report uses only this run's.
 
 ### Test vectors
 

@@ -8,14 +8,20 @@ instruction-count plugin), compare their output with the host's, check the symbo
 
 Subcommands (the ctest tests of tests/targets/CMakeLists.txt call them; scripts/targets runs
 those tests and `report`):
+  clean     empty the results folder and start a new run id (the fixture every other test needs)
   package   configure, build and install holdfast for a target
   image     configure and build tests/targets/firmware against an installed package
   run       run one image, compare with the host output, write <results>/<target>_<controller>.json
   symbols   no heap, exception or C++-runtime symbol in the controllers and images of a target
   float     float controller against double on the host, within the documented tolerance
   consumer  build and run examples/firmware_consumer against the installed host package
-  report    the docs/targets.md tables from the results; --check fails on a missed target
+  report    the docs/targets.md tables from the results; --check fails on a missed target or a
+            missing result, and exits with 77 (skipped) when a target was skipped or not run
   skip      print why a target is skipped and exit with 77 (ctest SKIP_RETURN_CODE)
+
+Results carry the id of the run they belong to (<results>/run.json, written by `clean`, which
+ctest runs first in every invocation): the report uses only the current run's results, so a file
+left from an earlier build or run is never read as a pass.
 """
 import argparse
 import glob
@@ -27,6 +33,7 @@ import statistics
 import struct
 import subprocess
 import sys
+import time
 
 # Compile flags of every build, host included. -ffp-contract=off: Cortex-M4/M7 and AArch64 have
 # fused multiply-add and GCC contracts a*b + c by default, x86-64 (baseline) and armhf (VFPv3-D16)
@@ -95,6 +102,35 @@ def run(cmd, **kw):
     return subprocess.run(cmd, check=True, **kw)
 
 
+def run_id(results):
+    """The id of the current run (<results>/run.json, from `clean`); started here if there is none."""
+    path = os.path.join(results, "run.json")
+    if not os.path.exists(path):
+        write_run(results)
+    with open(path) as f:
+        return json.load(f)["run"]
+
+
+def write_run(results):
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, "run.json"), "w") as f:
+        json.dump({"run": f"{time.time_ns()}-{os.getpid()}", "source": source_state()}, f, indent=1)
+
+
+def write_result(results, name, data):
+    """<results>/<name>.json, stamped with the current run id."""
+    data = dict(data, run=run_id(results))
+    with open(os.path.join(results, name + ".json"), "w") as f:
+        json.dump(data, f, indent=1)
+
+
+def remove_results(results, *names):
+    """Removes earlier outputs before a step runs, so that a step that fails leaves none."""
+    for name in names:
+        for path in glob.glob(os.path.join(results, name)):
+            os.remove(path)
+
+
 def cmake_common(target, toolchain_dir):
     # Ninja builds several named targets in parallel (make's top level is .NOTPARALLEL).
     args = ["-G", "Ninja"] if shutil.which("ninja") else []
@@ -108,6 +144,9 @@ def cmake_common(target, toolchain_dir):
 # ---------------------------------------------------------------------------------------------
 def cmd_package(a):
     t = TARGETS[a.target]
+    # The target's first step: from here on the report expects all of its results.
+    remove_results(a.results, f"{a.target}_*", f"symbols_{a.target}.json")
+    write_result(a.results, f"started_{a.target}", {"target": a.target, "controllers": a.controllers.split(",")})
     run([CMAKE, "-S", a.source, "-B", a.build, *cmake_common(t, os.path.join(a.source, "cmake", "toolchains")),
          "-DHOLDFAST_BUILD_GENERATOR=OFF", "-DHOLDFAST_BUILD_TESTS=OFF", "-DHOLDFAST_BUILD_EXAMPLES=OFF",
          "-DHOLDFAST_BUILD_BENCHMARKS=OFF", f"-DCMAKE_INSTALL_PREFIX={a.prefix}"], stdout=subprocess.DEVNULL)
@@ -240,8 +279,7 @@ def cmd_run(a):
     os.makedirs(a.results, exist_ok=True)
     stem = os.path.join(a.results, f"{a.target}_{a.controller}")
     counts_file = stem + ".icount"
-    if os.path.exists(counts_file):
-        os.remove(counts_file)
+    remove_results(a.results, *(f"{a.target}_{a.controller}{ext}" for ext in (".json", ".txt", ".icount")))
     plugin = None
     if t.qemu:
         begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
@@ -332,8 +370,7 @@ def cmd_run(a):
         ci = glob.glob(os.path.join(a.package_build, "generated", a.controller, "**", "*.ci"), recursive=True)
         result["static_stack"] = static_stack(ci, rf"holdfast::generated::{a.controller}::Step\(")
     result["ok"] = ok
-    with open(stem + ".json", "w") as f:
-        json.dump(result, f, indent=1)
+    write_result(a.results, f"{a.target}_{a.controller}", result)
     counted = [s["instructions"] for s in steps if "instructions" in s]
     if counted:
         log(f"{a.target} {a.controller}: instructions per step median {statistics.median(counted):.0f}, "
@@ -435,6 +472,7 @@ def shorten(name, width=160):
 
 def cmd_symbols(a):
     t = TARGETS[a.target]
+    remove_results(a.results, f"symbols_{a.target}.json")
     nm = t.tool("nm")
     ok = True
     result = {"target": a.target, "checked": [], "violations": {}, "soft_double": {}}
@@ -495,16 +533,20 @@ def cmd_symbols(a):
         log(f"PASS {a.target}: negative probe flagged ({' '.join(caught)})")
     result["probe"] = caught
     result["ok"] = ok
-    os.makedirs(a.results, exist_ok=True)
-    with open(os.path.join(a.results, f"symbols_{a.target}.json"), "w") as f:
-        json.dump(result, f, indent=1)
+    write_result(a.results, f"symbols_{a.target}", result)
     return 0 if ok else 1
 
 
 # ---------------------------------------------------------------------------------------------
 def cmd_float(a):
+    remove_results(a.results, "float_vs_double.json")
+    write_result(a.results, "started_float_vs_double", {})
+    current = run_id(a.results)
     d = json.load(open(os.path.join(a.results, "host_koch2017.json")))
     f = json.load(open(os.path.join(a.results, "host_koch2017_float.json")))
+    if d.get("run") != current or f.get("run") != current:
+        log(f"FAIL float vs double: the host results are not from this run ({current})")
+        return 1
     rows, worst = [], 0.0
     ds = {s["label"]: s for s in d["steps"]}
     for s in f["steps"]:
@@ -527,8 +569,7 @@ def cmd_float(a):
     for name in sorted({r["set"] for r in rows}):
         sel = [r["diff"] for r in rows if r["set"] == name]
         summary["by_set"][name] = {"steps": len(sel), "max_abs_diff": max(sel), "median_abs_diff": statistics.median(sel)}
-    with open(os.path.join(a.results, "float_vs_double.json"), "w") as out:
-        json.dump({"summary": summary, "rows": rows}, out, indent=1)
+    write_result(a.results, "float_vs_double", {"summary": summary, "rows": rows})
     for name, s in summary["by_set"].items():
         log(f"{name}: {s['steps']} steps, max |thrust_float - thrust_double| {s['max_abs_diff']:.3g} N, "
             f"median {s['median_abs_diff']:.3g} N")
@@ -580,37 +621,83 @@ def source_state():
     return {"commit": commit, "dirty": [line[3:] for line in dirty if line.strip()]}
 
 
+def cmd_clean(a):
+    shutil.rmtree(a.results, ignore_errors=True)
+    write_run(a.results)
+    log(f"results: {a.results} emptied, run {run_id(a.results)}")
+    return 0
+
+
 def cmd_report(a):
     import report  # tests/targets/report.py: the document text
-    results = {}
-    for path in glob.glob(os.path.join(a.results, "*_*.json")):
+    with open(a.expected) as f:
+        expected = json.load(f)  # written by tests/targets/CMakeLists.txt: the configured targets
+    run_file = os.path.join(a.results, "run.json")
+    run = json.load(open(run_file)) if os.path.exists(run_file) else {"run": None, "source": None}
+    current, by_name = {}, {}
+    for path in sorted(glob.glob(os.path.join(a.results, "*.json"))):
         name = os.path.basename(path)[:-5]
-        if name.startswith(("symbols_", "float_vs")):
+        if name == "run":
             continue
         r = json.load(open(path))
-        results[(r["target"], r["controller"])] = r
-    symbols = {}
-    for path in glob.glob(os.path.join(a.results, "symbols_*.json")):
-        s = json.load(open(path))
-        symbols[s["target"]] = s
-    fvd = None
-    if os.path.exists(os.path.join(a.results, "float_vs_double.json")):
-        fvd = json.load(open(os.path.join(a.results, "float_vs_double.json")))["summary"]
-    text, misses = report.render(TARGETS, results, symbols, fvd, budget=STACK_BUDGET, sample_time=SAMPLE_TIME,
-                                 float_tolerance=FLOAT_TOLERANCE, flags=FLAGS, source=source_state())
+        if run["run"] is None or r.get("run") != run["run"]:
+            log(f"STALE {os.path.basename(path)}: from run {r.get('run')}, not this run ({run['run']}); not used")
+            continue
+        by_name[name] = r
+    for name, r in by_name.items():
+        if not name.startswith(("symbols_", "started_", "float_vs_double")):
+            current[(r["target"], r["controller"])] = r
+    symbols = {name[len("symbols_"):]: r for name, r in by_name.items() if name.startswith("symbols_")}
+    fvd = by_name["float_vs_double"]["summary"] if "float_vs_double" in by_name else None
+
+    # What this run had to produce: every result of each target it started (its package step ran)
+    # and of the float comparison if that started. Configured targets it did not start, and
+    # targets whose tools are absent, make the report incomplete (skipped), never passed.
+    misses, skipped, not_run = [], {}, []
+    for t, e in expected["targets"].items():
+        if "skipped" in e:
+            skipped[t] = e["skipped"]
+        elif f"started_{t}" not in by_name:
+            not_run.append(t)
+        else:
+            for c in e["controllers"]:
+                if (t, c) not in current:
+                    misses.append(f"{t} {c}: no result from targets_run_{t}_{c} in this run (it failed to run, or its "
+                                  f"package or image step failed)")
+            if t not in symbols:
+                misses.append(f"{t}: no result from targets_symbols_{t} in this run")
+    if expected.get("float_vs_double"):
+        if "started_float_vs_double" not in by_name:
+            not_run.append("float_vs_double")
+        elif fvd is None:
+            misses.append("float vs double: no result from targets_float_vs_double in this run")
+    if not any(name.startswith("started_") for name in by_name):
+        misses.append(f"no check ran in this run ({run['run']}): run the targets_* tests (scripts/targets)")
+    text, misses = report.render(TARGETS, results=current, symbols=symbols, fvd=fvd, budget=STACK_BUDGET,
+                                 sample_time=SAMPLE_TIME, float_tolerance=FLOAT_TOLERANCE, flags=FLAGS,
+                                 source=run["source"], misses=misses, skipped=skipped, not_run=not_run)
     with open(a.out, "w") as f:
         f.write(text)
     log(f"wrote {a.out}")
     for m in misses:
         log(f"MISSED {m}")
+    for t, reason in skipped.items():
+        log(f"SKIPPED {t}: {reason}")
+    for t in not_run:
+        log(f"NOT RUN {t}: configured, but its checks did not run in this run")
     if a.check and misses:
         return 1
+    if a.check and (skipped or not_run):
+        log("SKIPPED: the report is incomplete (see above); it passes only when every configured target ran")
+        return SKIP
     return 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("clean")
+    p.add_argument("--results", required=True)
     p = sub.add_parser("package")
     p.add_argument("--target", required=True, choices=TARGETS)
     p.add_argument("--source", required=True)
@@ -618,6 +705,7 @@ def main():
     p.add_argument("--prefix", required=True)
     p.add_argument("--controllers", default="")
     p.add_argument("--all", action="store_true", help="build and install every controller")
+    p.add_argument("--results", required=True)
     p = sub.add_parser("image")
     p.add_argument("--target", required=True, choices=TARGETS)
     p.add_argument("--source", required=True)
@@ -649,6 +737,7 @@ def main():
     p.add_argument("--prefix", required=True)
     p = sub.add_parser("report")
     p.add_argument("--results", required=True)
+    p.add_argument("--expected", required=True, help="expected.json of the build (tests/targets/CMakeLists.txt)")
     p.add_argument("--out", required=True)
     p.add_argument("--check", action="store_true")
     p = sub.add_parser("skip")
@@ -657,11 +746,11 @@ def main():
     a = ap.parse_args()
     sys.dont_write_bytecode = True  # no __pycache__ in the source tree (report.py is imported)
     for key in ("source", "toolchains", "build", "prefix", "vectors", "images", "plugin", "results", "reference",
-                "package_build", "out"):
+                "package_build", "out", "expected"):
         if getattr(a, key, None):
             setattr(a, key, os.path.abspath(getattr(a, key)))
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    return {"package": cmd_package, "image": cmd_image, "run": cmd_run, "symbols": cmd_symbols, "float": cmd_float,
+    return {"clean": cmd_clean, "package": cmd_package, "image": cmd_image, "run": cmd_run, "symbols": cmd_symbols, "float": cmd_float,
             "consumer": cmd_consumer, "report": cmd_report, "skip": cmd_skip}[a.cmd](a) or 0
 
 
