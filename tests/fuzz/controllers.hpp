@@ -1,22 +1,30 @@
 #pragma once
-// The generated controllers under fuzz, behind one adapter shape for step_fuzz.hpp.
+// Every generated controller under fuzz, as (name, problem data): the driver calls
+// runtime::MpcStep on the problem directly, so it can also run a copy with starved caps.
+#include "bluerov2_heavy/bluerov2_heavy.hpp"
+#include "bluerov2_heavy_offset_free/bluerov2_heavy_offset_free.hpp"
 #include "koch2017/koch2017.hpp"
+#include "koch2017_float/koch2017_float.hpp"
+#include "koch2017_lagged/koch2017_lagged.hpp"
+#include "koch2017_offset_free/koch2017_offset_free.hpp"
 #include "koch2017_offset_free_lagged/koch2017_offset_free_lagged.hpp"
 
 namespace holdfast::fuzz {
 
-#define HOLDFAST_FUZZ_ADAPTER(Adapter, controller)                                                            \
-  struct Adapter {                                                                                            \
-    using Problem = generated::controller::Problem;                                                           \
-    using Workspace = generated::controller::Workspace;                                                       \
-    static const Problem& problem() { return generated::controller::problem(); }                              \
-    static runtime::StepInfo Step(const Problem::StateVector& x, const Problem::StateVector& r,               \
-                                  const Problem::PreviewMatrix& p, Workspace& w, Problem::InputVector& u) {   \
-      return generated::controller::Step(x, r, p, w, u);                                                      \
-    }                                                                                                         \
-  }
-HOLDFAST_FUZZ_ADAPTER(Koch2017, koch2017);
-HOLDFAST_FUZZ_ADAPTER(Koch2017OffsetFreeLagged, koch2017_offset_free_lagged);
-#undef HOLDFAST_FUZZ_ADAPTER
+template <typename ProblemType, const ProblemType& (*GetProblem)() noexcept>
+struct Controller {
+  using Problem = ProblemType;
+  using Workspace = typename Problem::Workspace;
+  static const Problem& problem() noexcept { return GetProblem(); }
+};
+
+namespace g = generated;
+using Koch2017 = Controller<g::koch2017::Problem, &g::koch2017::problem>;
+using Koch2017Float = Controller<g::koch2017_float::Problem, &g::koch2017_float::problem>;
+using Koch2017Lagged = Controller<g::koch2017_lagged::Problem, &g::koch2017_lagged::problem>;
+using Koch2017OffsetFree = Controller<g::koch2017_offset_free::Problem, &g::koch2017_offset_free::problem>;
+using Koch2017OffsetFreeLagged = Controller<g::koch2017_offset_free_lagged::Problem, &g::koch2017_offset_free_lagged::problem>;
+using Bluerov2Heavy = Controller<g::bluerov2_heavy::Problem, &g::bluerov2_heavy::problem>;
+using Bluerov2HeavyOffsetFree = Controller<g::bluerov2_heavy_offset_free::Problem, &g::bluerov2_heavy_offset_free::problem>;
 
 }  // namespace holdfast::fuzz

@@ -5,21 +5,42 @@
 #include "controllers.hpp"
 #include "step_fuzz.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using holdfast::fuzz::Koch2017;
-  using holdfast::fuzz::Koch2017OffsetFreeLagged;
+namespace {
+
+template <typename Controller>
+bool Run(const std::uint8_t* data, std::size_t size, bool reset, bool starved) {
   // One workspace per controller across inputs, so warm starts and observer state carry over
-  // as they do onboard; the first byte picks the controller and whether to reset.
-  static auto plain = std::make_unique<Koch2017::Workspace>();
-  static auto lagged = std::make_unique<Koch2017OffsetFreeLagged::Workspace>();
-  if (size == 0) return 0;
-  const std::uint8_t selector = data[0];
-  if (selector & 0x80) {
-    holdfast::runtime::MpcReset(*plain);
-    holdfast::runtime::MpcReset(*lagged);
+  // as they do onboard.
+  static auto workspace = std::make_unique<typename Controller::Workspace>();
+  if (reset) holdfast::runtime::MpcReset(*workspace);
+  typename Controller::Problem problem = Controller::problem();
+  if (starved) {
+    problem.max_newton_iterations = 1;
+    problem.max_gradient_iterations = 3;
   }
-  const bool ok = (selector & 1) ? holdfast::fuzz::CheckStep<Koch2017OffsetFreeLagged>(data + 1, size - 1, *lagged)
-                                 : holdfast::fuzz::CheckStep<Koch2017>(data + 1, size - 1, *plain);
+  return holdfast::fuzz::CheckStep(problem, data, size, *workspace).ok;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace holdfast::fuzz;
+  if (size == 0) return 0;
+  // The first byte picks the controller (low 3 bits), a reset (0x80) and starved caps (0x40).
+  const std::uint8_t s = data[0];
+  const bool reset = (s & 0x80) != 0, starved = (s & 0x40) != 0;
+  ++data;
+  --size;
+  bool ok = true;
+  switch (s & 7) {
+    case 0: ok = Run<Koch2017>(data, size, reset, starved); break;
+    case 1: ok = Run<Koch2017Float>(data, size, reset, starved); break;
+    case 2: ok = Run<Koch2017Lagged>(data, size, reset, starved); break;
+    case 3: ok = Run<Koch2017OffsetFree>(data, size, reset, starved); break;
+    case 4: ok = Run<Koch2017OffsetFreeLagged>(data, size, reset, starved); break;
+    case 5: ok = Run<Bluerov2Heavy>(data, size, reset, starved); break;
+    default: ok = Run<Bluerov2HeavyOffsetFree>(data, size, reset, starved); break;
+  }
   if (!ok) std::abort();
   return 0;
 }

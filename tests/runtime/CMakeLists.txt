@@ -13,3 +13,11 @@ target_link_libraries(holdfast_runtime_embedded_check PRIVATE holdfast::runtime 
 target_compile_options(holdfast_runtime_embedded_check PRIVATE
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions;-fno-rtti;-Werror;-Wconversion>")
 add_dependencies(holdfast_runtime_tests holdfast_runtime_embedded_check)
+
+# -ffast-math removes the NaN/Inf guards: the runtime refuses to compile under it.
+get_target_property(holdfast_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME runtime_rejects_fast_math
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -ffast-math -fsyntax-only -I${PROJECT_SOURCE_DIR}/runtime/include
+          -isystem ${holdfast_eigen_include} ${CMAKE_CURRENT_SOURCE_DIR}/fast_math_probe.cpp)
+set_tests_properties(runtime_rejects_fast_math PROPERTIES
+  PASS_REGULAR_EXPRESSION "do not compile with -ffast-math or -ffinite-math-only")

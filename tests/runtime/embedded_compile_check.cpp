@@ -1,5 +1,5 @@
 // Compiled with -fno-exceptions -fno-rtti -Werror (tests/runtime/CMakeLists.txt); never run.
-// Instantiates the whole solver for both scalars and an odd size, as firmware would.
+// Instantiates the whole solver for both scalars, an odd size and the largest size, as firmware would.
 #include "holdfast/runtime/box_qp.hpp"
 #include "holdfast/runtime/status.hpp"
 
@@ -40,5 +40,14 @@ template SolveInfo InstantiateSolver<float, 7>(const float*, const float*,
                                                const Eigen::Matrix<float, 7, 1>&,
                                                BoxQpWorkspace<float, 7>&,
                                                Eigen::Matrix<float, 7, 1>&) noexcept;
+
+// The generator's size limit: beyond Eigen's default stack-allocation limit for a fixed-size
+// Nz×Nz matrix (≈ 126 double variables), which the workspace no longer has.
+template SolveInfo InstantiateSolver<double, 240>(const double*, const double*,
+                                                  const Eigen::Matrix<double, 240, 1>&,
+                                                  const Eigen::Matrix<double, 240, 1>&,
+                                                  const Eigen::Matrix<double, 240, 1>&,
+                                                  BoxQpWorkspace<double, 240>&,
+                                                  Eigen::Matrix<double, 240, 1>&) noexcept;
 
 }  // namespace holdfast::runtime

@@ -86,7 +86,7 @@ TEST_CASE("SolveBoxQp: NaN, Inf and huge values give kInvalidInput and the safe 
   }
 }
 
-TEST_CASE("SolveBoxQp: lb > ub gives kInvalidInput; the crossed component is 0, the rest projected") {
+TEST_CASE("SolveBoxQp: lb > ub gives kInvalidInput, the crossed component 0 and the rest projected") {
   Fixture fx;
   Vector lb = fx.qp->lower;
   lb(2) = fx.qp->upper(2) + 1.0;
@@ -127,10 +127,9 @@ TEST_CASE("SolveBoxQp: corrupt matrices (NaN in M) never leak NaN into the outpu
   Vector u;
   const SolveInfo info = SolveBoxQp<double, kN>(data, fx.qp->linear, fx.qp->lower, fx.qp->upper,
                                                 nullptr, BoxQpSettings<double>{}, *fx.workspace, u);
-  CHECK(info.status != SolveStatus::kConverged);
-  CHECK(u.allFinite());
-  CHECK((u.array() >= fx.qp->lower.array()).all());
-  CHECK((u.array() <= fx.qp->upper.array()).all());
+  // −M f is then not finite: the solver must notice and return the documented safe output.
+  CheckSafeOutput(info, u, fx.qp->lower, fx.qp->upper);
+  CHECK(info.optimality == kInf);
 }
 
 TEST_CASE("SolveBoxQp: the solution may alias the warm start") {

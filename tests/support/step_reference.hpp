@@ -32,7 +32,8 @@ Eigen::VectorXd ParametersOf(const Problem& p, const State& x, const State& refe
     z(i) = static_cast<double>(static_cast<Scalar>(x(i)) - p.operating_state[i]);
     z(nx + i) = static_cast<double>(static_cast<Scalar>(reference(i)) - p.operating_state[i]);
   }
-  for (int k = 0; k < Problem::kNumPreviewed * Problem::kHorizon; ++k) z(2 * nx + k) = static_cast<double>(preview.data()[k]);
+  const typename Problem::PreviewMatrix w = preview;
+  for (int k = 0; k < Problem::kNumPreviewed * Problem::kHorizon; ++k) z(2 * nx + k) = static_cast<double>(w.data()[k]);
   for (int k = 0; k < Problem::kNumEstimated; ++k) z(2 * nx + Problem::kNumPreviewed * Problem::kHorizon + k) = disturbance_estimate(k);
   return z;
 }
