@@ -98,7 +98,7 @@ struct BoxQpSettings {
   /// Face solves per Newton attempt — after a Phase 2 cap, and in Phase 3 — each correcting the
   /// face from the last one's projection, ≥ 1. One costs ≤ (Nz/2)³/3 multiply-adds for its
   /// factorisation plus ≈ 3 Nz×Nz mat-vecs (docs/solver.md §5).
-  int newton_attempt_solves = 4;
+  int newton_attempt_solves = 3;
   /// Newton corrections U ← U − M v after Phase 1 when the bound misses the tolerance, ≥ 0.
   int max_refinements = 1;
   /// Inputs (f, lb, ub, warm start, minimiser) with a magnitude above this are rejected as
@@ -163,7 +163,7 @@ enum : std::int8_t { kAtLower = -1, kFree = 0, kAtUpper = 1 };
 
 /// Caller-owned scratch memory for one solver (one per concurrent solve; static memory on a
 /// microcontroller): three Nz×Nz matrices and 23 vectors, sizeof = BoxQpWorkspaceBytes(Nz,
-/// sizeof(Scalar)) (≈ 96 KB for Nz = 60 in double, 48 KB in float, 1.5 MB for Nz = 240 in double).
+/// sizeof(Scalar)) (98 560 B for Nz = 60 in double, 49 472 B in float, 1.4 MB for Nz = 240 in double).
 /// Nothing in it needs initialising and nothing persists between solves.
 template <typename Scalar, int Nz>
 struct BoxQpWorkspace {

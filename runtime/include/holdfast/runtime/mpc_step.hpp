@@ -445,9 +445,9 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     linear_term_term = detail::SqrtOf(Scalar(Nz)) * f_error / p.eigenvalue_min * kOutward;
     const detail::RoundingAllowance<Scalar, Nz> allowance = detail::MakeRoundingAllowance<Scalar, Nz>(data);
     const Scalar box_norm = w.lower.cwiseAbs().cwiseMax(w.upper.cwiseAbs()).norm();
-    const Scalar solver_rounding = allowance.per_unit * allowance.hessian_norm * box_norm;
-    const Scalar minimiser_total = minimiser_term + solver_rounding +
-                                   allowance.per_unit * allowance.hessian_norm * w.unconstrained.norm();
+    const Scalar solver_rounding = detail::RoundingPart<Scalar, Nz>(allowance, box_norm);
+    const Scalar minimiser_total =
+        minimiser_term + solver_rounding + detail::RoundingPart<Scalar, Nz>(allowance, w.unconstrained.norm());
     const Scalar linear_term_total = linear_term_term + solver_rounding;
     use_minimiser = minimiser_total <= Scalar(0.9) * p.tolerance || minimiser_total <= linear_term_total;
   }

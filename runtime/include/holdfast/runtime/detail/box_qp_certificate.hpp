@@ -129,6 +129,17 @@ RoundingAllowance<Scalar, Nz> MakeRoundingAllowance(const BoxQpData<Scalar, Nz>&
   return r;
 }
 
+/// The rounding part of a bound whose gradient came from a mat-vec with an operand of 2-norm
+/// `operand_norm` (see the file comment); 0 in float.
+template <typename Scalar, int Nz>
+Scalar RoundingPart(const RoundingAllowance<Scalar, Nz>& allowance, Scalar operand_norm) noexcept {
+  if constexpr (kRigorousBound<Scalar>) {
+    return allowance.per_unit * allowance.hessian_norm * operand_norm;
+  } else {
+    return Scalar(0) * operand_norm;
+  }
+}
+
 /// Error bound at the feasible `u` whose gradient `g` was computed as fl(H p) + f or fl(H p)
 /// (`operand_norm` = ‖p‖₂, plus the norm of any other product folded into g). Computes the
 /// tighter sqrt(vᵀMv/μ) (one mat-vec, leaving M v in workspace.residual_product) only if the
@@ -141,7 +152,7 @@ Certificate<Scalar> BoundFromGradient(const BoxQpData<Scalar, Nz>& data, const R
   using std::sqrt;
   const Scalar residual_norm = ProjectedGradient<Scalar, Nz>(u, g, lb, ub, w.residual);
   Certificate<Scalar> c;
-  if constexpr (kRigorousBound<Scalar>) c.rounding = allowance.per_unit * allowance.hessian_norm * operand_norm;
+  c.rounding = RoundingPart<Scalar, Nz>(allowance, operand_norm);
   w.residual_product_valid = false;
   c.bound = residual_norm / data.min_eigenvalue * allowance.relative + c.rounding;
   if (c.Final(tolerance)) return c;

@@ -47,9 +47,7 @@ PhaseResult RunFastGradient(const BoxQpData<Scalar, Nz>& data, const RoundingAll
     const bool restart = w.gradient.dot(w.iterate - w.previous) > Scalar(0);
     w.gradient = w.hess_iterate + f;  // ∇q(x), free thanks to the linearity of the gradient
     Certificate<Scalar> c;
-    if constexpr (kRigorousBound<Scalar>) {
-      c.rounding = allowance.per_unit * allowance.hessian_norm * (w.iterate.norm() + f_operand_norm);
-    }
+    c.rounding = RoundingPart<Scalar, Nz>(allowance, kRigorousBound<Scalar> ? w.iterate.norm() + f_operand_norm : Scalar(0));
     c.bound = ProjectedGradient<Scalar, Nz>(w.iterate, w.gradient, lb, ub, w.residual) / data.min_eigenvalue *
                   allowance.relative +
               c.rounding;
