@@ -276,10 +276,17 @@ void AtCaps(benchmark::State& state, bool newton_enabled) {
   const QpInstance* qp = nullptr;
   for (const auto& candidate : Ctx().instances)
     if (candidate.name == "stress_t00.00") qp = &candidate;  // largest active set
-  const auto data = DataDouble();
+  // Unreachable: every cap is hit. Without the rounding term (hessian_norm = 0), so that no
+  // certificate can end the search as rounding-dominated (kSolvedInaccurate) either.
+  const auto& off = Ctx().offline;
+  const auto data = MakeBoxQpData<double, 60>(off.hessian.data(), off.inverse_hessian.data(), off.min_eigenvalue,
+                                              off.max_eigenvalue, 0.0);
   BoxQpSettings<double> settings;
-  settings.tolerance = 1e-300;  // unreachable: every cap is hit
-  if (!newton_enabled) settings.max_newton_iterations = 0;
+  settings.tolerance = 1e-300;
+  if (!newton_enabled) {
+    settings.max_newton_iterations = 0;
+    settings.newton_attempt_period = settings.max_gradient_iterations + 1;  // the gradient method alone
+  }
   auto workspace = std::make_unique<BoxQpWorkspace<double, 60>>();
   const Vector shifted = ShiftByOneStage(qp->solution);
   Vector u;
@@ -291,6 +298,7 @@ void AtCaps(benchmark::State& state, bool newton_enabled) {
     benchmark::ClobberMemory();
   }
   state.counters["newton"] = info.newton_iterations;
+  state.counters["faces"] = info.face_solves;
   state.counters["gradient"] = info.gradient_iterations;
   state.counters["err"] = (u - qp->solution).cwiseAbs().maxCoeff();
 }
@@ -371,9 +379,9 @@ void PrintSummary() {
   }
   for (const char* key : {"caps/default_caps", "caps/newton_disabled"}) {
     if (const Row* row = find(key)) {
-      std::printf("%-22s: %.2f us CPU (%.2f us wall) = %.0f mat-vecs (newton %.0f, gradient %.0f) -> %.1f%% of 1 ms\n",
+      std::printf("%-22s: %.2f us CPU (%.2f us wall) = %.0f mat-vecs (newton %.0f, face solves %.0f, gradient %.0f) -> %.1f%% of 1 ms\n",
                   key, row->time_us, row->wall_us, row->time_us / unit, row->counters.at("newton"),
-                  row->counters.at("gradient"), 100.0 * row->wall_us / 1000.0);
+                  row->counters.at("faces"), row->counters.at("gradient"), 100.0 * row->wall_us / 1000.0);
     }
   }
   for (const auto& [key, row] : rows) {

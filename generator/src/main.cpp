@@ -10,6 +10,7 @@
 #include "holdfast/gen/generate.hpp"
 #include "holdfast/gen/spec.hpp"
 #include "holdfast/gen/write.hpp"
+#include "holdfast/runtime/mpc_step.hpp"
 
 namespace {
 
@@ -32,8 +33,13 @@ int Run(int argc, char** argv) {
   holdfast::gen::WriteFilesAtomically(out_folder, files);
   if (!quiet) {
     const auto& qp = controller.qp;
-    fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g})\n", spec_path, out_folder,
-               qp.horizon * qp.num_inputs, controller.trim.residual, qp.eigenvalue_max / qp.eigenvalue_min);
+    const int estimated = controller.offset_free ? static_cast<int>(controller.offset_free->channels.size()) : 0;
+    const std::size_t workspace = holdfast::runtime::MpcWorkspaceBytes(
+        qp.num_states, qp.num_inputs, qp.num_previewed, qp.horizon, estimated,
+        spec.scalar == holdfast::gen::ScalarType::kFloat ? sizeof(float) : sizeof(double));
+    fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g}, workspace {} bytes of RAM)\n",
+               spec_path, out_folder, qp.horizon * qp.num_inputs, controller.trim.residual,
+               qp.eigenvalue_max / qp.eigenvalue_min, workspace);
   }
   return 0;
 }

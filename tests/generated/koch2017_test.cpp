@@ -133,7 +133,9 @@ TEST_CASE("koch2017: the constrained step takes the minimiser path near station 
 }
 
 TEST_CASE("koch2017: non-finite or huge inputs give the invalid-input status and the trim thrust") {
-  const double bad_values[] = {std::nan(""), INFINITY, -INFINITY, 1e300, -2e6};
+  // Just beyond the limit on both sides: values the solver itself would accept (|f| < 1e10), so only
+  // the step's own check rejects them.
+  const double bad_values[] = {std::nan(""), INFINITY, -INFINITY, 1e300, -2e6, 2e6, std::nextafter(1e6, 2e6)};
   for (double bad : bad_values) {
     for (int where = 0; where < 3; ++where) {
       CAPTURE(bad);

@@ -136,7 +136,9 @@ TEST_CASE("SolveBoxQp<float>: the Phase 1 refinement certifies the unconstrained
 // A bound whose Schur complement is below the pivot floor (numerically dependent on the working
 // set) is skipped; the other violated bounds are still added. Variables 0 and 1 are nearly the
 // same direction (H = [[1, 1 − δ], [1 − δ, 1]] ⊕ [1], δ = 1e-15): once bound 0 is active, bound 1
-// has a Schur complement ≈ 2δ·M_11, far below 64ε·M_11.
+// has a Schur complement ≈ 2δ·M_11, far below 64ε·M_11. Variable 2 violates its bound by so
+// little (1e-8) that its dual gain is the smallest: it is the last candidate, after the
+// dependent one.
 TEST_CASE("RunDualActiveSet: a numerically dependent candidate is skipped, not the end of Phase 2") {
   constexpr int kN = 3;
   const double delta = 1e-15;
@@ -144,8 +146,9 @@ TEST_CASE("RunDualActiveSet: a numerically dependent candidate is skipped, not t
   h << 1.0, 1.0 - delta, 0.0, 1.0 - delta, 1.0, 0.0, 0.0, 0.0, 1.0;
   const Eigen::Matrix<double, kN, kN> m = h.inverse();
   const auto data = MakeBoxQpData<double, kN>(h.data(), m.data(), delta / 2, 2.0, 2.0);
-  // U_unc = (5, 5, 5) violates every upper bound 1.
-  const Eigen::Matrix<double, kN, 1> u_unc = Eigen::Matrix<double, kN, 1>::Constant(5.0);
+  // U_unc = (5, 5, 1 + 1e-8) violates every upper bound 1.
+  Eigen::Matrix<double, kN, 1> u_unc = Eigen::Matrix<double, kN, 1>::Constant(5.0);
+  u_unc(2) = 1.0 + 1e-8;
   const Eigen::Matrix<double, kN, 1> lb = Eigen::Matrix<double, kN, 1>::Constant(-1.0), ub = -lb;
   auto w = std::make_unique<BoxQpWorkspace<double, kN>>();
   w->unconstrained = u_unc;
@@ -189,6 +192,41 @@ TEST_CASE("SolveBoxQp<double>: the certificate covers the rounding of the gradie
     CHECK(distance <= info.optimality + 1e-9);
   }
   CHECK(inaccurate > 0);  // at |U| ≈ 1e5 the rounding alone exceeds 1e-6: reported, not hidden
+}
+
+// The certificate at any feasible point, not only at the solver's: for points at distances from
+// 1e-6 to 1e-1 around the exact optimum (projected onto the box), the bound must be at least the
+// distance. (It can be far larger: a variable moved off its bound turns its multiplier into
+// projected gradient.)
+TEST_CASE("Certify: at any feasible point the bound is at least the distance to the optimum") {
+  std::mt19937 rng(2027);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto w = std::make_unique<BoxQpWorkspace<double, 40>>();
+  int within_ten_times = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const double condition = trial % 2 ? 1e2 : 1e4;
+    const auto qp = test::MakeRandomBoxQp<40>(rng, condition, trial % 20);
+    const auto data = qp->Data();
+    const auto allowance = detail::MakeRoundingAllowance<double, 40>(data);
+    const detail::LinearTerm<double, 40> f{qp->linear.data()};
+    const detail::ConstView<double, 40> lb(qp->lower.data()), ub(qp->upper.data());
+    for (const double radius : {1e-6, 1e-4, 1e-2, 1e-1}) {
+      WorkVector<double, 40> u;
+      for (int i = 0; i < 40; ++i) u(i) = qp->solution(i) + radius * normal(rng);
+      u = u.cwiseMax(lb).cwiseMin(ub);
+      WorkVector<double, 40> g;
+      const auto c = detail::Certify<double, 40>(data, allowance, f, u, lb, ub, 0.0, g, *w);  // tolerance 0: both forms
+      const double distance = (Eigen::Matrix<double, 40, 1>(u) - qp->solution).norm();
+      CAPTURE(trial);
+      CAPTURE(radius);
+      CAPTURE(distance);
+      CAPTURE(c.bound);
+      // The stored U* is exact to ≈ cond·1e-16·|H U*| (random_box_qp.hpp): 1e-11 covers it.
+      CHECK(distance <= c.bound + 1e-11);
+      within_ten_times += c.bound <= 10 * distance ? 1 : 0;
+    }
+  }
+  CHECK(within_ten_times >= 10);  // not vacuous: on the unconstrained-face points the bound is close
 }
 
 // Sizes past Eigen's default EIGEN_STACK_ALLOCATION_LIMIT (128 KiB: ≈ 126 double variables for a

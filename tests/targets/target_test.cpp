@@ -252,6 +252,7 @@ int main() {
   {
     ctl::Problem capped = ctl::problem();
     capped.tolerance = std::numeric_limits<Scalar>::min();
+    capped.hessian_norm = Scalar(0);  // no rounding term: no certificate may end the search as rounding-dominated
     char label[48];
     for (const tv::Vector& v : tv::kVectors) {
       if (v.set == tv::Set::kPitch) continue;
