@@ -91,6 +91,7 @@ HEAP = re.compile(r"^(malloc|calloc|realloc|free|_malloc_r|_calloc_r|_realloc_r|
 CXX_RUNTIME = re.compile(r"^(__cxa_\w+|_Unwind_\w+|__gxx_personality\w*|__aeabi_unwind_cpp_pr\d|"
                          r"_ZSt\d*__throw\w*|_ZTI\w+|_ZTS\w+|_ZTV\w+)$")
 SOFT_DOUBLE = re.compile(r"^__aeabi_(d\w+|f2d|i2d|ui2d|l2d|ul2d)$")
+SOFT_DOUBLE_ALLOWED = ("__aeabi_f2d",)
 
 
 def log(*args):
@@ -522,7 +523,16 @@ def cmd_symbols(a):
             soft = sorted(n for n in symbols_of(nm, path, undefined_only=True) if SOFT_DOUBLE.match(n))
             if soft and t.name == "m4":
                 result["soft_double"][rel] = soft
-                log(f"INFO {a.target} {rel}: double arithmetic in software: {' '.join(soft)}")
+                log(f"INFO {a.target} {rel}: double in software: {' '.join(soft)}")
+                # A float controller computes in float: only the widening of its bound into
+                # StepInfo::optimality (a double) may call a double helper.
+                arithmetic = [n for n in soft if n not in SOFT_DOUBLE_ALLOWED]
+                if arithmetic:
+                    ok = False
+                    result["violations"].setdefault(rel, []).extend(arithmetic)
+                    log(f"FAIL {a.target} {rel}: double arithmetic in software on a single-precision FPU: "
+                        f"{' '.join(arithmetic)} (compute in the controller's Scalar; only {', '.join(SOFT_DOUBLE_ALLOWED)} "
+                        f"is allowed)")
     # The check must catch a real violation.
     probe = objects(a.images, "holdfast_heap_probe")
     caught = forbidden(symbols_of(nm, probe[0])) if probe else []

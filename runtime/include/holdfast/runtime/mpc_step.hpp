@@ -461,9 +461,15 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   const auto finish = [&](const SolveInfo& solve, StepPath path) {
     static_cast<SolveInfo&>(info) = solve;
     info.path = path;
-    info.optimality += static_cast<double>(added);
-    if (info.status == SolveStatus::kConverged && !(info.optimality <= static_cast<double>(p.tolerance))) {
-      info.status = SolveStatus::kSolvedInaccurate;
+    if constexpr (detail::kRigorousBound<Scalar>) {
+      info.optimality += static_cast<double>(added);
+      if (info.status == SolveStatus::kConverged && !(info.optimality <= static_cast<double>(p.tolerance))) {
+        info.status = SolveStatus::kSolvedInaccurate;
+      }
+    } else {
+      // float: no path term (added is 0) and no double arithmetic, which a single-precision
+      // FPU (Cortex-M4F) would run in software; the solver's bound is the step's.
+      static_cast<void>(added);
     }
     detail::FinishStep(p, w, preview, thrust);
   };
