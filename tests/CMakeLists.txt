@@ -1,6 +1,11 @@
 # doctest suite. One executable per folder; every TEST_CASE is registered with CTest.
 include(doctest)
 
+# The compile-only checks (the runtime without exceptions/RTTI, -ffast-math refused, the size
+# limit, the workspace layout under four Eigen flag sets) test what the compiler accepts, which a
+# sanitizer build does not change: scripts/test's sanitizer stage turns them off.
+option(HOLDFAST_COMPILE_CHECKS "Build and register the compile-only checks" ON)
+
 add_library(holdfast_doctest_main OBJECT support/doctest_main.cpp)
 target_link_libraries(holdfast_doctest_main PUBLIC doctest::doctest)
 

@@ -9,28 +9,30 @@ add_test(NAME generated_up_to_date
   COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:holdfast-generate> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/regenerated -P ${CMAKE_CURRENT_SOURCE_DIR}/check_up_to_date.cmake)
 
-# The generator's size limit (240 variables) gives code that compiles, in double and float: no
-# fixed-size object in the runtime is larger than Nz elements (box_qp_types.hpp).
-get_target_property(holdfast_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-add_test(NAME generated_size_limit_compiles
-  COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:holdfast-generate> -DCOMPILER=${CMAKE_CXX_COMPILER}
-          -DSPEC=${CMAKE_CURRENT_SOURCE_DIR}/koch2017_n40.toml -DRUNTIME_INCLUDE=${PROJECT_SOURCE_DIR}/runtime/include
-          -DEIGEN_INCLUDE=${holdfast_eigen_include} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/size_limit
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_size_limit.cmake)
+if(HOLDFAST_COMPILE_CHECKS)
+  # The generator's size limit (240 variables) gives code that compiles, in double and float: no
+  # fixed-size object in the runtime is larger than Nz elements (box_qp_types.hpp).
+  get_target_property(holdfast_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_test(NAME generated_size_limit_compiles
+    COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:holdfast-generate> -DCOMPILER=${CMAKE_CXX_COMPILER}
+            -DSPEC=${CMAKE_CURRENT_SOURCE_DIR}/koch2017_n40.toml -DRUNTIME_INCLUDE=${PROJECT_SOURCE_DIR}/runtime/include
+            -DEIGEN_INCLUDE=${holdfast_eigen_include} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/size_limit
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_size_limit.cmake)
 
-# The workspace layout does not depend on Eigen's vectorisation flags: the generated headers'
-# sizeof checks must hold in each of these builds (x86-64 only: the flags are x86's).
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set(holdfast_layout_variants "-DEIGEN_DONT_VECTORIZE" "-mavx2 -mfma" "-mavx512f -mfma" "-DEIGEN_MAX_ALIGN_BYTES=0")
-  set(holdfast_layout_index 0)
-  foreach(variant IN LISTS holdfast_layout_variants)
-    separate_arguments(flags UNIX_COMMAND "${variant}")
-    set(name holdfast_layout_probe_${holdfast_layout_index})
-    add_library(${name} OBJECT layout_probe.cpp)
-    target_link_libraries(${name} PRIVATE holdfast::koch2017 holdfast::koch2017_float holdfast::bluerov2_heavy
-                          holdfast::koch2017_offset_free_lagged holdfast::warnings)
-    target_compile_options(${name} PRIVATE ${flags})
-    add_dependencies(holdfast_generated_tests ${name})
-    math(EXPR holdfast_layout_index "${holdfast_layout_index} + 1")
-  endforeach()
+  # The workspace layout does not depend on Eigen's vectorisation flags: the generated headers'
+  # sizeof checks must hold in each of these builds (x86-64 only: the flags are x86's).
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    set(holdfast_layout_variants "-DEIGEN_DONT_VECTORIZE" "-mavx2 -mfma" "-mavx512f -mfma" "-DEIGEN_MAX_ALIGN_BYTES=0")
+    set(holdfast_layout_index 0)
+    foreach(variant IN LISTS holdfast_layout_variants)
+      separate_arguments(flags UNIX_COMMAND "${variant}")
+      set(name holdfast_layout_probe_${holdfast_layout_index})
+      add_library(${name} OBJECT layout_probe.cpp)
+      target_link_libraries(${name} PRIVATE holdfast::koch2017 holdfast::koch2017_float holdfast::bluerov2_heavy
+                            holdfast::koch2017_offset_free_lagged holdfast::warnings)
+      target_compile_options(${name} PRIVATE ${flags})
+      add_dependencies(holdfast_generated_tests ${name})
+      math(EXPR holdfast_layout_index "${holdfast_layout_index} + 1")
+    endforeach()
+  endif()
 endif()

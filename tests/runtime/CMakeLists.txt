@@ -6,18 +6,20 @@ holdfast_add_test(holdfast_runtime_tests
 target_compile_options(holdfast_runtime_tests PRIVATE
   "$<$<CXX_COMPILER_ID:GNU,Clang>:SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/eigen_alloca_counter.hpp>")
 
-# The onboard rules as a compile check: the runtime headers must build without exceptions and RTTI,
-# with warnings as errors, for both scalars (embedded_compile_check.cpp instantiates them).
-add_library(holdfast_runtime_embedded_check OBJECT embedded_compile_check.cpp)
-target_link_libraries(holdfast_runtime_embedded_check PRIVATE holdfast::runtime holdfast::warnings)
-target_compile_options(holdfast_runtime_embedded_check PRIVATE
-  "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions;-fno-rtti;-Werror;-Wconversion>")
-add_dependencies(holdfast_runtime_tests holdfast_runtime_embedded_check)
+if(HOLDFAST_COMPILE_CHECKS)
+  # The onboard rules as a compile check: the runtime headers must build without exceptions and RTTI,
+  # with warnings as errors, for both scalars (embedded_compile_check.cpp instantiates them).
+  add_library(holdfast_runtime_embedded_check OBJECT embedded_compile_check.cpp)
+  target_link_libraries(holdfast_runtime_embedded_check PRIVATE holdfast::runtime holdfast::warnings)
+  target_compile_options(holdfast_runtime_embedded_check PRIVATE
+    "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions;-fno-rtti;-Werror;-Wconversion>")
+  add_dependencies(holdfast_runtime_tests holdfast_runtime_embedded_check)
 
-# -ffast-math removes the NaN/Inf guards: the runtime refuses to compile under it.
-get_target_property(holdfast_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-add_test(NAME runtime_rejects_fast_math
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -ffast-math -fsyntax-only -I${PROJECT_SOURCE_DIR}/runtime/include
-          -isystem ${holdfast_eigen_include} ${CMAKE_CURRENT_SOURCE_DIR}/fast_math_probe.cpp)
-set_tests_properties(runtime_rejects_fast_math PROPERTIES
-  PASS_REGULAR_EXPRESSION "do not compile with -ffast-math or -ffinite-math-only")
+  # -ffast-math removes the NaN/Inf guards: the runtime refuses to compile under it.
+  get_target_property(holdfast_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_test(NAME runtime_rejects_fast_math
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -ffast-math -fsyntax-only -I${PROJECT_SOURCE_DIR}/runtime/include
+            -isystem ${holdfast_eigen_include} ${CMAKE_CURRENT_SOURCE_DIR}/fast_math_probe.cpp)
+  set_tests_properties(runtime_rejects_fast_math PROPERTIES
+    PASS_REGULAR_EXPRESSION "do not compile with -ffast-math or -ffinite-math-only")
+endif()
