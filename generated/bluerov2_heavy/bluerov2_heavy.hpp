@@ -59,4 +59,49 @@ const Problem& problem() noexcept;
 /// Forgets the warm start (after a pause or a mode switch).
 void Reset(Workspace& workspace) noexcept;
 
+/// Units of the states and inputs, in the order of kStateNames / kInputNames.
+inline constexpr const char* kStateUnits[kNumStates] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m", "m", "m", "rad", "rad", "rad"};
+inline constexpr const char* kInputUnits[kNumInputs] = {"N", "N", "N", "N", "N", "N", "N", "N"};
+/// Model disturbance channel (0-based, w1 = 0) of each PreviewMatrix row.
+inline constexpr int kPreviewedChannelIndices[kNumPreviewed] = {0, 1, 2, 3, 4, 5};
+
+/// This controller as one type, for generic code (holdfast-validate, benchmarks, fuzzing, target
+/// images): template <typename Controller> … Controller::Step(…).
+struct Descriptor {
+  static constexpr const char* kName = "bluerov2_heavy";
+  static constexpr const char* kSpecFile = "bluerov2_heavy.toml";      ///< the spec's file name
+  static constexpr const char* kModelName = "bluerov2_heavy";     ///< [model].name of the spec
+  static constexpr const char* kVehicleFile = "";   ///< the vehicle file's name, "" for a compiled model
+  static constexpr const char* kInputsDigest = holdfast::generated::bluerov2_heavy::kInputsDigest;
+  using Scalar = holdfast::generated::bluerov2_heavy::Scalar;
+  using Problem = holdfast::generated::bluerov2_heavy::Problem;
+  using StateVector = holdfast::generated::bluerov2_heavy::StateVector;
+  using InputVector = holdfast::generated::bluerov2_heavy::InputVector;
+  using PreviewMatrix = holdfast::generated::bluerov2_heavy::PreviewMatrix;
+  using Workspace = holdfast::generated::bluerov2_heavy::Workspace;
+  static constexpr int kNumStates = holdfast::generated::bluerov2_heavy::kNumStates;
+  static constexpr int kNumVehicleStates = 12;  ///< leading states of the vehicle; the rest: delivered thrust
+  static constexpr int kNumInputs = holdfast::generated::bluerov2_heavy::kNumInputs;
+  static constexpr int kNumPreviewed = holdfast::generated::bluerov2_heavy::kNumPreviewed;
+  static constexpr int kNumEstimated = 0;  ///< offset-free disturbance states
+  static constexpr int kHorizon = holdfast::generated::bluerov2_heavy::kHorizon;
+  static constexpr int kNumDecisionVariables = holdfast::generated::bluerov2_heavy::kNumDecisionVariables;
+  static constexpr double kSampleTime = holdfast::generated::bluerov2_heavy::kSampleTime;  ///< [s]
+  static constexpr double kThrusterTimeConstant = 0.0;  ///< predicted thruster lag [s], 0: none
+  static constexpr bool kRateLimited = false;
+  static constexpr std::size_t kWorkspaceBytes = holdfast::generated::bluerov2_heavy::kWorkspaceBytes;
+  static constexpr const char* const* kStateNames = holdfast::generated::bluerov2_heavy::kStateNames;
+  static constexpr const char* const* kStateUnits = holdfast::generated::bluerov2_heavy::kStateUnits;
+  static constexpr const char* const* kInputNames = holdfast::generated::bluerov2_heavy::kInputNames;
+  static constexpr const char* const* kInputUnits = holdfast::generated::bluerov2_heavy::kInputUnits;
+  static constexpr const int* kPreviewedChannelIndices = holdfast::generated::bluerov2_heavy::kPreviewedChannelIndices;
+  static const Problem& problem() noexcept { return holdfast::generated::bluerov2_heavy::problem(); }
+  [[nodiscard]] static runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_reference,
+                                            const PreviewMatrix& preview, Workspace& workspace,
+                                            InputVector& thrust) noexcept {
+    return holdfast::generated::bluerov2_heavy::Step(x_measured, x_reference, preview, workspace, thrust);
+  }
+  static void Reset(Workspace& workspace) noexcept { holdfast::generated::bluerov2_heavy::Reset(workspace); }
+};
+
 }  // namespace holdfast::generated::bluerov2_heavy

@@ -59,4 +59,49 @@ const Problem& problem() noexcept;
 /// Forgets the warm start (after a pause or a mode switch).
 void Reset(Workspace& workspace) noexcept;
 
+/// Units of the states and inputs, in the order of kStateNames / kInputNames.
+inline constexpr const char* kStateUnits[kNumStates] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m", "m", "m", "rad", "rad", "rad"};
+inline constexpr const char* kInputUnits[kNumInputs] = {"N", "N", "N", "N", "N", "N"};
+/// Model disturbance channel (0-based, w1 = 0) of each PreviewMatrix row.
+inline constexpr int kPreviewedChannelIndices[kNumPreviewed] = {0, 1, 2, 3, 4, 5};
+
+/// This controller as one type, for generic code (holdfast-validate, benchmarks, fuzzing, target
+/// images): template <typename Controller> … Controller::Step(…).
+struct Descriptor {
+  static constexpr const char* kName = "koch2017";
+  static constexpr const char* kSpecFile = "koch2017.toml";      ///< the spec's file name
+  static constexpr const char* kModelName = "koch2017";     ///< [model].name of the spec
+  static constexpr const char* kVehicleFile = "";   ///< the vehicle file's name, "" for a compiled model
+  static constexpr const char* kInputsDigest = holdfast::generated::koch2017::kInputsDigest;
+  using Scalar = holdfast::generated::koch2017::Scalar;
+  using Problem = holdfast::generated::koch2017::Problem;
+  using StateVector = holdfast::generated::koch2017::StateVector;
+  using InputVector = holdfast::generated::koch2017::InputVector;
+  using PreviewMatrix = holdfast::generated::koch2017::PreviewMatrix;
+  using Workspace = holdfast::generated::koch2017::Workspace;
+  static constexpr int kNumStates = holdfast::generated::koch2017::kNumStates;
+  static constexpr int kNumVehicleStates = 12;  ///< leading states of the vehicle; the rest: delivered thrust
+  static constexpr int kNumInputs = holdfast::generated::koch2017::kNumInputs;
+  static constexpr int kNumPreviewed = holdfast::generated::koch2017::kNumPreviewed;
+  static constexpr int kNumEstimated = 0;  ///< offset-free disturbance states
+  static constexpr int kHorizon = holdfast::generated::koch2017::kHorizon;
+  static constexpr int kNumDecisionVariables = holdfast::generated::koch2017::kNumDecisionVariables;
+  static constexpr double kSampleTime = holdfast::generated::koch2017::kSampleTime;  ///< [s]
+  static constexpr double kThrusterTimeConstant = 0.0;  ///< predicted thruster lag [s], 0: none
+  static constexpr bool kRateLimited = false;
+  static constexpr std::size_t kWorkspaceBytes = holdfast::generated::koch2017::kWorkspaceBytes;
+  static constexpr const char* const* kStateNames = holdfast::generated::koch2017::kStateNames;
+  static constexpr const char* const* kStateUnits = holdfast::generated::koch2017::kStateUnits;
+  static constexpr const char* const* kInputNames = holdfast::generated::koch2017::kInputNames;
+  static constexpr const char* const* kInputUnits = holdfast::generated::koch2017::kInputUnits;
+  static constexpr const int* kPreviewedChannelIndices = holdfast::generated::koch2017::kPreviewedChannelIndices;
+  static const Problem& problem() noexcept { return holdfast::generated::koch2017::problem(); }
+  [[nodiscard]] static runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_reference,
+                                            const PreviewMatrix& preview, Workspace& workspace,
+                                            InputVector& thrust) noexcept {
+    return holdfast::generated::koch2017::Step(x_measured, x_reference, preview, workspace, thrust);
+  }
+  static void Reset(Workspace& workspace) noexcept { holdfast::generated::koch2017::Reset(workspace); }
+};
+
 }  // namespace holdfast::generated::koch2017

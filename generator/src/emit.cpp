@@ -47,11 +47,7 @@ class Emitter {
   }
 
   /// The spec's file name without its folder (no host path in emitted files).
-  std::string SpecFileName() const {
-    const std::string& path = g_.spec.source_path;
-    const size_t slash = path.find_last_of("/\\");
-    return slash == std::string::npos ? path : path.substr(slash + 1);
-  }
+  std::string SpecFileName() const { return FileName(g_.spec.source_path); }
 
   std::string Banner() const {
     return fmt::format(
@@ -138,7 +134,81 @@ class Emitter {
            "                                     InputVector& thrust) noexcept;\n\n";
     out += "/// Forgets the warm start (after a pause or a mode switch).\n";
     out += "void Reset(Workspace& workspace) noexcept;\n\n";
+    out += Descriptor();
     out += fmt::format("}}  // namespace {}\n", g_.spec.cpp_namespace);
+    return out;
+  }
+
+  /// The traits struct generic code takes as a template parameter (holdfast-validate, the
+  /// benchmarks, the fuzz driver, the target images): everything about this controller in one type.
+  std::string Descriptor() const {
+    const auto& qp = g_.qp;
+    const int vehicle_states = g_.spec.thruster_time_constant > 0.0 ? qp.num_states - qp.num_inputs : qp.num_states;
+    std::string preview_indices;
+    for (size_t k = 0; k < g_.spec.previewed_channels.size(); ++k) {
+      preview_indices += fmt::format("{}{}", g_.spec.previewed_channels[k], k + 1 < g_.spec.previewed_channels.size() ? ", " : "");
+    }
+    std::string out;
+    out += fmt::format("/// Units of the states and inputs, in the order of kStateNames / kInputNames.\n");
+    out += fmt::format("inline constexpr const char* kStateUnits[kNumStates] = {{{}}};\n", QuotedUnits(g_.model.states));
+    out += fmt::format("inline constexpr const char* kInputUnits[kNumInputs] = {{{}}};\n", QuotedUnits(g_.model.inputs));
+    if (qp.num_previewed > 0) {
+      out += "/// Model disturbance channel (0-based, w1 = 0) of each PreviewMatrix row.\n";
+      out += fmt::format("inline constexpr int kPreviewedChannelIndices[kNumPreviewed] = {{{}}};\n", preview_indices);
+    }
+    out += "\n/// This controller as one type, for generic code (holdfast-validate, benchmarks, fuzzing, target\n"
+           "/// images): template <typename Controller> … Controller::Step(…).\n";
+    out += "struct Descriptor {\n";
+    out += fmt::format("  static constexpr const char* kName = \"{}\";\n", g_.spec.name);
+    out += fmt::format("  static constexpr const char* kSpecFile = \"{}\";      ///< the spec's file name\n", SpecFileName());
+    out += fmt::format("  static constexpr const char* kModelName = \"{}\";     ///< [model].name of the spec\n", g_.spec.model_name);
+    out += fmt::format("  static constexpr const char* kVehicleFile = \"{}\";   ///< the vehicle file's name, \"\" for a compiled model\n",
+                       FileName(g_.spec.vehicle_file));
+    out += "  static constexpr const char* kInputsDigest = " + g_.spec.cpp_namespace + "::kInputsDigest;\n";
+    out += "  using Scalar = " + g_.spec.cpp_namespace + "::Scalar;\n";
+    out += "  using Problem = " + g_.spec.cpp_namespace + "::Problem;\n";
+    out += "  using StateVector = " + g_.spec.cpp_namespace + "::StateVector;\n";
+    out += "  using InputVector = " + g_.spec.cpp_namespace + "::InputVector;\n";
+    out += "  using PreviewMatrix = " + g_.spec.cpp_namespace + "::PreviewMatrix;\n";
+    out += "  using Workspace = " + g_.spec.cpp_namespace + "::Workspace;\n";
+    out += "  static constexpr int kNumStates = " + g_.spec.cpp_namespace + "::kNumStates;\n";
+    out += fmt::format("  static constexpr int kNumVehicleStates = {};  ///< leading states of the vehicle; the rest: delivered thrust\n",
+                       vehicle_states);
+    out += "  static constexpr int kNumInputs = " + g_.spec.cpp_namespace + "::kNumInputs;\n";
+    out += "  static constexpr int kNumPreviewed = " + g_.spec.cpp_namespace + "::kNumPreviewed;\n";
+    out += fmt::format("  static constexpr int kNumEstimated = {};  ///< offset-free disturbance states\n",
+                       g_.offset_free ? g_.offset_free->channels.size() : 0);
+    out += "  static constexpr int kHorizon = " + g_.spec.cpp_namespace + "::kHorizon;\n";
+    out += "  static constexpr int kNumDecisionVariables = " + g_.spec.cpp_namespace + "::kNumDecisionVariables;\n";
+    out += "  static constexpr double kSampleTime = " + g_.spec.cpp_namespace + "::kSampleTime;  ///< [s]\n";
+    out += fmt::format("  static constexpr double kThrusterTimeConstant = {};  ///< predicted thruster lag [s], 0: none\n",
+                       FormatDouble(g_.spec.thruster_time_constant));
+    out += fmt::format("  static constexpr bool kRateLimited = {};\n", g_.spec.rate_limit.size() > 0 ? "true" : "false");
+    out += "  static constexpr std::size_t kWorkspaceBytes = " + g_.spec.cpp_namespace + "::kWorkspaceBytes;\n";
+    out += "  static constexpr const char* const* kStateNames = " + g_.spec.cpp_namespace + "::kStateNames;\n";
+    out += "  static constexpr const char* const* kStateUnits = " + g_.spec.cpp_namespace + "::kStateUnits;\n";
+    out += "  static constexpr const char* const* kInputNames = " + g_.spec.cpp_namespace + "::kInputNames;\n";
+    out += "  static constexpr const char* const* kInputUnits = " + g_.spec.cpp_namespace + "::kInputUnits;\n";
+    out += std::string("  static constexpr const int* kPreviewedChannelIndices = ") +
+           (qp.num_previewed > 0 ? g_.spec.cpp_namespace + "::kPreviewedChannelIndices" : std::string("nullptr")) + ";\n";
+    out += "  static const Problem& problem() noexcept { return " + g_.spec.cpp_namespace + "::problem(); }\n";
+    out += "  [[nodiscard]] static runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_reference,\n"
+           "                                            const PreviewMatrix& preview, Workspace& workspace,\n"
+           "                                            InputVector& thrust) noexcept {\n";
+    out += "    return " + g_.spec.cpp_namespace + "::Step(x_measured, x_reference, preview, workspace, thrust);\n  }\n";
+    out += "  static void Reset(Workspace& workspace) noexcept { " + g_.spec.cpp_namespace + "::Reset(workspace); }\n";
+    out += "};\n\n";
+    return out;
+  }
+
+  static std::string FileName(const std::string& path) {
+    const size_t slash = path.find_last_of("/\\");
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+  }
+
+  std::string QuotedUnits(const std::vector<Signal>& signals) const {
+    std::string out;
+    for (size_t i = 0; i < signals.size(); ++i) out += fmt::format("\"{}\"{}", signals[i].unit, i + 1 < signals.size() ? ", " : "");
     return out;
   }
 

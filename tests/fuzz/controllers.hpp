@@ -1,6 +1,6 @@
 #pragma once
-// Every generated controller under fuzz, as (name, problem data): the driver calls
-// runtime::MpcStep on the problem directly, so it can also run a copy with starved caps.
+// Every generated controller under fuzz: the driver calls runtime::MpcStep on the problem
+// directly (Descriptor::problem()), so it can also run a copy with starved caps.
 #include "bluerov2_heavy/bluerov2_heavy.hpp"
 #include "bluerov2_heavy_offset_free/bluerov2_heavy_offset_free.hpp"
 #include "koch2017/koch2017.hpp"
@@ -11,20 +11,14 @@
 
 namespace holdfast::fuzz {
 
-template <typename ProblemType, const ProblemType& (*GetProblem)() noexcept>
-struct Controller {
-  using Problem = ProblemType;
-  using Workspace = typename Problem::Workspace;
-  static const Problem& problem() noexcept { return GetProblem(); }
-};
-
+// Each generated controller's Descriptor (Problem, Workspace, problem()) is all the driver needs.
 namespace g = generated;
-using Koch2017 = Controller<g::koch2017::Problem, &g::koch2017::problem>;
-using Koch2017Float = Controller<g::koch2017_float::Problem, &g::koch2017_float::problem>;
-using Koch2017Lagged = Controller<g::koch2017_lagged::Problem, &g::koch2017_lagged::problem>;
-using Koch2017OffsetFree = Controller<g::koch2017_offset_free::Problem, &g::koch2017_offset_free::problem>;
-using Koch2017OffsetFreeLagged = Controller<g::koch2017_offset_free_lagged::Problem, &g::koch2017_offset_free_lagged::problem>;
-using Bluerov2Heavy = Controller<g::bluerov2_heavy::Problem, &g::bluerov2_heavy::problem>;
-using Bluerov2HeavyOffsetFree = Controller<g::bluerov2_heavy_offset_free::Problem, &g::bluerov2_heavy_offset_free::problem>;
+using Koch2017 = g::koch2017::Descriptor;
+using Koch2017Float = g::koch2017_float::Descriptor;
+using Koch2017Lagged = g::koch2017_lagged::Descriptor;
+using Koch2017OffsetFree = g::koch2017_offset_free::Descriptor;
+using Koch2017OffsetFreeLagged = g::koch2017_offset_free_lagged::Descriptor;
+using Bluerov2Heavy = g::bluerov2_heavy::Descriptor;
+using Bluerov2HeavyOffsetFree = g::bluerov2_heavy_offset_free::Descriptor;
 
 }  // namespace holdfast::fuzz
