@@ -25,6 +25,12 @@ target_compile_options(holdfast_warnings INTERFACE
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-Wall;-Wextra;-Wpedantic;-Wshadow>"
   "$<$<BOOL:${HOLDFAST_WARNINGS_AS_ERRORS}>:-Werror>")
 
+# holdfast_add_controller / holdfast_add_validation_tool (docs/your-vehicle.md), and what they use here.
+include(cmake/holdfastFunctions.cmake)
+set(HOLDFAST_SCENARIOS_DIR ${PROJECT_SOURCE_DIR}/scenarios)
+set(HOLDFAST_PLOT_SCRIPT ${PROJECT_SOURCE_DIR}/scripts/plot_validation.py)
+set(HOLDFAST_VALIDATION_MAIN ${PROJECT_SOURCE_DIR}/examples/validation/main.cpp)
+
 add_subdirectory(runtime)     # holdfast_runtime  INTERFACE (Eigen only)
 add_subdirectory(models)      # holdfast_models   INTERFACE (Eigen only)
 add_subdirectory(generated)   # holdfast_generated_<controller>, links runtime only

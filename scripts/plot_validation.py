@@ -163,20 +163,21 @@ def plot_arm_wrench(out, run_id):
 
 
 def plot_peaks(out, summary):
-    scenarios = [s for s in ("pitch", "surge") + ARM_SCENARIOS if any(r["scenario"] == s for r in summary)]
+    scenarios = list(dict.fromkeys(r["scenario"] for r in summary))  # every scenario, in run order
     if not scenarios:
         return
     fig, axes = plt.subplots(1, len(scenarios), figsize=(5.5 * len(scenarios), 3.8), squeeze=False)
     for ax, scenario in zip(axes[0], scenarios):
         key, unit = ("peak_abs_x_m", "peak |x| [m]") if scenario == "surge" else ("peak_abs_theta_deg", "peak |θ| [deg]")
         rows = [r for r in summary if r["scenario"] == scenario]
-        for controller, marker in (("mpc", "o-"), ("mpc_offset_free", "s-")):
+        generated = list(dict.fromkeys(r["controller"] for r in rows if r["certainty"] != ""))
+        for controller, marker in zip(generated, ("o-", "s-", "^-", "v-", "d-", "x-")):
             pts = sorted((float(r["certainty"]) * 100, float(r[key])) for r in rows
                          if r["controller"] == controller and r["certainty"] != ""
                          and r.get("rate_limit_N", "") in ("", "0") and r.get("thruster_lag_s", "") in ("", "0"))
             if pts:
-                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker,
-                        label="MPC" if controller == "mpc" else "offset-free MPC")
+                labels = {"mpc": "MPC", "mpc_offset_free": "offset-free MPC"}
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker, label=labels.get(controller, controller))
         pilim = [float(r[key]) for r in rows if r["controller"] == "pilim"
                  and r.get("thruster_lag_s", "") in ("", "0")]
         if pilim:
@@ -198,7 +199,7 @@ def main():
     out = sys.argv[1]
     summary = read_csv(os.path.join(out, "summary.csv"))
     for name in sorted(os.listdir(out)):
-        if name.endswith(".csv") and name != "summary.csv":
+        if name.endswith(".csv") and name not in ("summary.csv", "metrics.csv", "bench.csv"):
             plot_run(out, name[:-4])
     for scenario in ("pitch", "surge"):
         if any(r["scenario"] == scenario for r in summary):

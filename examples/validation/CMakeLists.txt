@@ -2,18 +2,20 @@ find_package(Threads REQUIRED)
 if(NOT TARGET CLI11::CLI11)
   find_package(CLI11 REQUIRED)
 endif()
-# Desktop closed-loop validation (docs/validation.md, docs/vehicles.md): the generated koch2017
-# and bluerov2_heavy controllers, PILIM and open loop against the nonlinear plants. The
-# generator library reads the BlueROV2's vehicle file.
-add_library(holdfast_validation STATIC arm_scenario.cpp campaign.cpp campaign_file.cpp campaign_report.cpp closed_loop.cpp
-            controllers.cpp report.cpp)
-target_include_directories(holdfast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Desktop closed-loop validation (docs/scenarios.md, docs/validation.md, docs/vehicles.md): any
+# generated controller, PILIM and open loop against the nonlinear plant of its vehicle, on
+# scenario files. The library is generic; holdfast_add_validation_tool (cmake/holdfastFunctions.cmake)
+# writes the controllers' registrations from their Descriptors and builds the tool.
+add_library(holdfast_validation STATIC campaign.cpp campaign_file.cpp campaign_report.cpp closed_loop.cpp report.cpp
+            scenario.cpp scenario_file.cpp sensor.cpp)
+add_library(holdfast::validation ALIAS holdfast_validation)
+target_include_directories(holdfast_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:include/holdfast/validation>)
 target_link_libraries(holdfast_validation
-  PUBLIC holdfast::models holdfast::koch2017 holdfast::koch2017_offset_free holdfast::koch2017_lagged
-         holdfast::koch2017_offset_free_lagged holdfast::bluerov2_heavy holdfast::bluerov2_heavy_offset_free
-         holdfast::generator
-  PRIVATE holdfast::warnings fmt::fmt tomlplusplus::tomlplusplus Threads::Threads)
+  PUBLIC holdfast::models holdfast::runtime holdfast::generator fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads
+  PRIVATE holdfast::warnings)
+set_target_properties(holdfast_validation PROPERTIES EXPORT_NAME validation)
 
-add_executable(holdfast-validate main.cpp)
-target_link_libraries(holdfast-validate PRIVATE holdfast_validation holdfast::warnings fmt::fmt CLI11::CLI11)
-target_compile_definitions(holdfast-validate PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The project's own tool: every checked-in controller.
+holdfast_add_validation_tool(holdfast-validate CONTROLLERS koch2017 koch2017_offset_free koch2017_lagged
+                             koch2017_offset_free_lagged koch2017_float bluerov2_heavy bluerov2_heavy_offset_free)

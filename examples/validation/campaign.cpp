@@ -1,13 +1,13 @@
 // Running the robustness campaign: the runs' draws, the closed loop with its faults, the score,
 // and the threads (docs/reliability.md §3).
 #include "campaign.hpp"
+#include "registry.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
 #include <mutex>
-#include <random>
 #include <thread>
 
 namespace holdfast::validation {
@@ -19,18 +19,6 @@ std::uint64_t Mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
-}
-
-Scenario MakeScenario(const std::string& name, double duration) {
-  Scenario s = name == "pitch" ? PitchScenario() : SurgeScenario();
-  s.duration = duration;
-  return s;
-}
-
-ControllerKind Kind(const std::string& name) {
-  if (name == "mpc") return ControllerKind::kMpc;
-  if (name == "mpc_offset_free") return ControllerKind::kMpcOffsetFree;
-  return ControllerKind::kPilim;
 }
 
 }  // namespace
@@ -50,34 +38,12 @@ CampaignRun MakeCampaignRun(const Campaign& campaign, long index) {
                  static_cast<std::uint64_t>(run.seed_index));
 
   const CampaignCase& k = campaign.cases[static_cast<size_t>(run.case_index)];
+  const Scenario& scenario = campaign.scenario_data[static_cast<size_t>(run.scenario_index)];
   RunSpec& spec = run.spec;
-  spec.scenario = MakeScenario(campaign.scenarios[static_cast<size_t>(run.scenario_index)], campaign.duration);
-  spec.controller = Kind(campaign.controllers[static_cast<size_t>(run.controller_index)]);
-  spec.certainty = spec.controller == ControllerKind::kPilim ? 0.0 : campaign.certainty;
+  spec = ScenarioRuns(scenario, {campaign.controllers[static_cast<size_t>(run.controller_index)]}, 1000).front();
+  spec.certainty = spec.Generated() ? campaign.certainty : 0.0;
   spec.log_every = 1000;  // the campaign keeps figures, not trajectories
-
-  // The draws, always all of them in this order, so a case's settings change only what they use.
-  std::mt19937_64 rng(run.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const double s = k.parameter_spread;
-  run.mass = 1.0 + s * unit(rng);
-  for (double& a : run.added_mass) a = 1.0 + s * unit(rng);
-  Faults& f = spec.faults;
-  f.plant.inertia = models::Koch2017Perturbation::InertiaFactors(run.mass, run.added_mass);
-  for (double& d : f.plant.damping) d = 1.0 + s * unit(rng);
-  f.plant.buoyancy = 1.0 + s * unit(rng);
-  f.plant.righting = 1.0 + s * unit(rng);
-  const int drawn_thruster = std::uniform_int_distribution<int>(0, 5)(rng);
-  f.noise_seed = rng();
-  if (s == 0.0) {  // exactly the appendix
-    f.plant = models::Koch2017Perturbation{};
-    run.mass = 1.0;
-    run.added_mass.fill(1.0);
-  }
-  if (k.fail_thruster) f.failed_thruster = k.failed_thruster >= 0 ? k.failed_thruster : drawn_thruster;
-  f.measurement_delay = k.measurement_delay;
-  f.noise_sigma = k.noise_sigma;
-  f.noise_period = k.noise_period;
+  spec.faults = DrawFaults(k, run.seed, FindController(spec.vehicle).input_names);
   return run;
 }
 
@@ -99,11 +65,11 @@ CampaignRow RunCampaignRun(const Campaign& campaign, long index) {
   row.failed_thruster = f.failed_thruster;
   row.measurement_delay = f.measurement_delay;
   row.noise = f.noise_sigma.cwiseAbs().maxCoeff() > 0.0;
-  row.mass = run.mass;
-  row.added_mass = run.added_mass;
-  row.damping = f.plant.damping;
-  row.buoyancy = f.plant.buoyancy;
-  row.righting = f.plant.righting;
+  row.mass = f.mass;
+  row.added_mass = f.added_mass;
+  row.damping = f.damping;
+  row.buoyancy = f.buoyancy;
+  row.righting = f.righting;
   row.peak_x_m = m.peak_abs_x_m;
   row.peak_y_m = m.peak_abs_y_m;
   row.peak_z_m = m.peak_abs_z_m;

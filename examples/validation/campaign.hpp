@@ -21,15 +21,8 @@
 
 namespace holdfast::validation {
 
-struct CampaignCase {
-  std::string name;
-  double parameter_spread = 0.0;  ///< each parameter group factor uniform in [1 − s, 1 + s]
-  State noise_sigma = State::Zero();
-  double noise_period = 0.2;      ///< [s]
-  bool fail_thruster = false;     ///< one thruster stuck at 0 N
-  int failed_thruster = -1;       ///< its index; −1 with fail_thruster: drawn per run
-  double measurement_delay = 0.0; ///< [s]
-};
+/// A case: the fault keys of scenario.hpp (FaultSpec) with its name.
+using CampaignCase = FaultSpec;
 
 struct SuccessBounds {
   double max_position_m = 0.05;  ///< peak |x|, |y|, |z| of the true pose
@@ -44,8 +37,9 @@ struct Campaign {
   int runs = 1;        ///< seeded runs per case, scenario and controller
   double duration = 40.0;
   double certainty = 1.0;  ///< MPC preview certainty c
-  std::vector<std::string> scenarios;    ///< pitch | surge
-  std::vector<std::string> controllers;  ///< mpc | mpc_offset_free | pilim
+  std::vector<std::string> scenarios;    ///< as given: scenario names (scenarios/<name>.toml) or files
+  std::vector<Scenario> scenario_data;   ///< the scenarios read, with the campaign's duration
+  std::vector<std::string> controllers;  ///< labels (or names) of each scenario's controllers, e.g. mpc, pilim
   SuccessBounds success;
   std::vector<CampaignCase> cases;
 
@@ -55,9 +49,10 @@ struct Campaign {
 };
 
 /// Reads and validates a campaign file (TOML, format in docs/reliability.md); throws
-/// std::invalid_argument naming the file, the field, the bad value and the fix.
-Campaign ParseCampaignFile(const std::string& path);
-Campaign ParseCampaignText(const std::string& text, const std::string& path);
+/// std::invalid_argument naming the file, the field, the bad value and the fix. Scenario names
+/// are looked up in `scenarios_dir`, paths relative to the campaign file's folder.
+Campaign ParseCampaignFile(const std::string& path, const std::string& scenarios_dir);
+Campaign ParseCampaignText(const std::string& text, const std::string& path, const std::string& scenarios_dir);
 
 /// "i/n" with 0 ≤ i < n.
 struct Shard {
@@ -70,8 +65,6 @@ struct CampaignRun {
   long index = 0;
   int case_index = 0, scenario_index = 0, controller_index = 0, seed_index = 0;
   std::uint64_t seed = 0;  ///< of the case/scenario/seed index (shared by the controllers)
-  double mass = 1.0;       ///< the drawn rigid-body mass factor (spec.faults.plant holds the combined inertias)
-  std::array<double, 6> added_mass{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  ///< the drawn added-mass factors
   RunSpec spec;            ///< with the drawn faults
 };
 CampaignRun MakeCampaignRun(const Campaign& campaign, long index);

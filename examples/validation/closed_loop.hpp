@@ -1,25 +1,48 @@
 #pragma once
 /// @file
-/// One closed-loop run: the nonlinear koch2017 plant (RK4 at the scenario's plant step, from
-/// the trim equilibrium) with a controller, and the figures the summary reports. Arm scenarios
-/// (Scenario::arm set) run the BlueROV2 Heavy instead (arm_scenario.hpp).
+/// One closed-loop run: a scenario (scenario.hpp) on the nonlinear plant of a generated
+/// controller's vehicle (RK4 at the scenario's plant step), with that controller, PILIM or open
+/// loop, and the figures the summary reports. Any generated controller registered with the tool
+/// (registry.hpp, CMake holdfast_add_validation_tool) can run any scenario.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "controllers.hpp"
+#include <Eigen/Core>
+
 #include "scenario.hpp"
 
 namespace holdfast::validation {
 
-enum class ControllerKind { kOpenLoop, kPilim, kMpc, kMpcOffsetFree };
+/// One controller sample (generated controllers), for the logs.
+struct SampleRecord {
+  double time = 0.0;
+  int status = 0;              ///< runtime::SolveStatus as an integer
+  int path = 0;                ///< runtime::StepPath as an integer
+  int newton_iterations = 0;
+  int face_solves = 0;
+  int gradient_iterations = 0;
+  int active_bounds = 0;       ///< entries of U* at a bound, over the horizon
+  double optimality = 0.0;     ///< certified bound on |U − U*| [N]
+  double solve_us = 0.0;       ///< wall time of the controller step [µs]
+  double solve_cpu_us = 0.0;   ///< CPU time of this thread in the step [µs] (immune to preemption)
+  /// The step's arguments, for re-timing it (--bench): x, x_ref (kNumStates each), then the
+  /// preview column by column. Kept only when the run asks for it (RunSpec::keep_step_inputs).
+  std::vector<double> inputs;
+};
 
-/// What the robustness campaign does to the loop (docs/reliability.md); the default is none.
-/// The controllers are not told: they keep the nominal model and see only the measurement.
+/// What a campaign (or a scenario's [faults]) does to the loop (docs/reliability.md); the
+/// default is none. The controllers are not told: they keep the nominal model and see only the
+/// measurement.
 struct Faults {
-  models::Koch2017Perturbation plant;  ///< perturbed parameter groups of the simulated vehicle
+  bool perturbed = false;           ///< parameter factors below apply
+  double mass = 1.0;                ///< rigid-body mass and inertia factor
+  std::array<double, 6> added_mass{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  std::array<double, 6> damping{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  double buoyancy = 1.0, righting = 1.0;
   int failed_thruster = -1;            ///< index of a thruster stuck at 0 N, −1: none
   double measurement_delay = 0.0;      ///< age of the measurement the controller gets [s]
   State noise_sigma = State::Zero();   ///< σ of the measurement noise per state (model units)
@@ -27,26 +50,31 @@ struct Faults {
   std::uint64_t noise_seed = 0;        ///< seed of the noise sequence
 };
 
+/// The draws of a FaultSpec with a seed (the same for every controller: common random numbers).
+/// A failed thruster is drawn among, or named from, `thruster_names` (the vehicle's inputs).
+Faults DrawFaults(const FaultSpec& spec, std::uint64_t seed, const std::vector<std::string>& thruster_names);
+
 struct RunSpec {
   Scenario scenario;
-  ControllerKind controller = ControllerKind::kMpc;
-  double certainty = 1.0;   ///< c, MPC only
-  int log_every = 10;       ///< plant steps between logged rows
-  double rate_limit = 0.0;  ///< thruster rate limit [N per 0.2 s sample], 0: none (MPC: the rate-limited controller)
-  double thruster_lag = 0.0;///< first-order thruster time constant in the plant [s], 0: none
-  Faults faults{};          ///< campaign faults (koch2017 scenarios only)
+  ScenarioController controller;   ///< open_loop, pilim or a generated controller, and its label
+  std::string vehicle;             ///< the generated controller whose vehicle, trim and bounds the run uses
+  double certainty = 1.0;          ///< c, generated controllers only
+  int log_every = 10;              ///< plant steps between logged rows
+  bool keep_step_inputs = false;   ///< record every step's arguments (SampleRecord::inputs)
+  Faults faults{};
 
-  std::string ControllerName() const;
-  /// File stem, e.g. "pitch_mpc_c080", "surge_pilim".
+  bool Generated() const { return controller.name != "open_loop" && controller.name != "pilim"; }
+  const std::string& ControllerName() const { return controller.label; }
+  /// File stem, e.g. "pitch_mpc_c080", "surge_pilim", "pitch_pilim_rate25_lag0.1".
   std::string Id() const;
 };
 
 struct LogRow {
   double time = 0.0;
   State state;
-  Eigen::VectorXd thrust;  ///< one entry per thruster (6 for koch2017, 8 for the BlueROV2 Heavy)
+  Eigen::VectorXd thrust;  ///< one entry per thruster
   Vector6 disturbance;
-  const SampleRecord* sample = nullptr;  ///< latest MPC sample, or nullptr
+  const SampleRecord* sample = nullptr;  ///< latest controller sample, or nullptr
 };
 
 struct RunMetrics {
@@ -55,10 +83,14 @@ struct RunMetrics {
   double max_abs_thrust_n = 0.0;
   double max_rate_n = 0.0;   ///< largest |F(t) − F(t − 0.2 s)| of the commanded thrust [N]
   double final_pose_error = 0.0;  ///< max |η_i| at the end [m, rad]
-  double peak_abs_phi_deg = 0.0, peak_abs_psi_deg = 0.0, peak_abs_y_m = 0.0;  ///< printed, not in summary.csv
+  double peak_abs_phi_deg = 0.0, peak_abs_psi_deg = 0.0, peak_abs_y_m = 0.0;
+  /// Last time the pose was outside the scenario's settle band, 0 if never, the duration if at the end [s].
+  double settle_time_s = 0.0;
+  double time_at_bounds_s = 0.0;  ///< time some thruster's command sat at its bound [s]
+  int max_active_bounds = 0;      ///< most entries of U* at a bound in one sample
   std::optional<double> solve_us_median, solve_us_max;
   std::optional<double> solve_cpu_us_max;  ///< largest thread CPU time of one step [µs]
-  int invalid_samples = 0, capped_samples = 0;  ///< MPC steps with invalid-input / max-iterations status
+  int invalid_samples = 0, capped_samples = 0;  ///< steps with invalid-input / max-iterations status
   int max_newton_iterations = 0, max_gradient_iterations = 0;
 };
 
@@ -70,7 +102,13 @@ struct RunResult {
   RunMetrics metrics;
 };
 
-/// Simulates the run; rows reference `samples` (kept alive in the result).
+/// Simulates the run with the registered controllers (registry.hpp); rows reference `samples`
+/// (kept alive in the result). Throws std::invalid_argument naming the problem and the fix.
 RunResult RunClosedLoop(const RunSpec& spec);
+
+/// The runs of a scenario: each controller of the scenario (or of `only`, names or labels) at
+/// each certainty (generated controllers) or once (open_loop, pilim). `vehicle` is the first
+/// generated controller of the list unless given.
+std::vector<RunSpec> ScenarioRuns(const Scenario& scenario, const std::vector<std::string>& only, int log_every);
 
 }  // namespace holdfast::validation

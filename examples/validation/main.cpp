@@ -1,6 +1,8 @@
-// holdfast-validate: the thesis's closed-loop experiments (section 4.2) with the generated
-// koch2017 controller, PILIM and open loop, against the nonlinear plant (docs/validation.md);
-// and the BlueROV2 Heavy with its Reach Alpha 5 at work (docs/vehicles.md §6).
+// holdfast-validate: closed-loop validation of generated controllers against the nonlinear
+// plant of their vehicle, on scenario files (docs/scenarios.md): the thesis's experiments
+// (section 4.2, docs/validation.md), the BlueROV2 Heavy with its arm (docs/vehicles.md §6), or
+// any scenario for any controller registered with the tool (CMake holdfast_add_validation_tool);
+// the step timing on the runs' own samples (--bench); robustness campaigns (docs/reliability.md).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -14,10 +16,17 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "arm_scenario.hpp"
 #include "campaign.hpp"
 #include "closed_loop.hpp"
+#include "registry.hpp"
 #include "report.hpp"
+
+#ifndef HOLDFAST_SCENARIOS_DIR
+#error "HOLDFAST_SCENARIOS_DIR: the folder of the named scenarios (set by holdfast_add_validation_tool)"
+#endif
+#ifndef HOLDFAST_PLOT_SCRIPT
+#error "HOLDFAST_PLOT_SCRIPT: scripts/plot_validation.py (set by holdfast_add_validation_tool)"
+#endif
 
 namespace {
 
@@ -32,7 +41,7 @@ void WriteCampaignOutputs(const std::string& out, const std::vector<CampaignRow>
 
 /// --campaign FILE [--shard i/n] [--jobs J]: runs (a slice of) a robustness campaign.
 int RunCampaignCommand(const std::string& file, const std::string& shard_text, int jobs, std::string out) {
-  const Campaign campaign = ParseCampaignFile(file);
+  const Campaign campaign = ParseCampaignFile(file, HOLDFAST_SCENARIOS_DIR);
   const Shard shard = ParseShard(shard_text);
   if (out.empty()) out = "out/campaign/" + campaign.name;
   std::filesystem::create_directories(out);
@@ -71,30 +80,62 @@ int MergeCommand(const std::vector<std::string>& files, const std::string& out) 
   return 0;
 }
 
+/// --bench: times every generated controller's Step on its runs' recorded samples.
+void BenchCommand(const std::vector<RunResult>& runs, int repetitions, const std::string& out) {
+  const std::string path = out + "/bench.csv";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(fmt::format("--bench: cannot write {}. Fix: check --out", path));
+  std::fprintf(f, "id,controller,variables,sample_time_s,steps,repetitions,matvec_us,cold_median_us,cold_max_us,"
+                  "sequence_median_us,sequence_max_us,cold_median_mv,cold_max_mv,sequence_median_mv,sequence_max_mv,"
+                  "sequence_max_percent_of_sample,capped_steps,capped_max_us\n");
+  fmt::print("\nStep timing on the runs' own samples (median of {} timings per step; mv = one {}-variable mat-vec, same run)\n",
+             repetitions, "Nz x Nz");
+  fmt::print("{:<40} {:>5} {:>6} | {:>9} {:>9} | {:>9} {:>9} | {:>8} {:>8} {:>8} {:>8} | {:>7} | {}\n", "run", "Nz", "steps",
+             "cold med", "cold max", "seq med", "seq max", "cold mv", "max mv", "seq mv", "max mv", "% Ts", "capped");
+  for (const RunResult& run : runs) {
+    if (!run.spec.Generated()) continue;
+    const RegisteredController& c = FindController(run.spec.controller.name);
+    const BenchFigures b = c.bench(run, repetitions);
+    const double mv = b.matvec_us > 0.0 ? b.matvec_us : 1.0;
+    const double percent = 100.0 * b.sequence_max_us * 1e-6 / c.sample_time;
+    fmt::print("{:<40} {:>5} {:>6} | {:>7.2f}µs {:>7.2f}µs | {:>7.2f}µs {:>7.2f}µs | {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} | {:>6.3f}% | {}{}\n",
+               run.spec.Id(), c.num_decision_variables, b.steps, b.cold_median_us, b.cold_max_us, b.sequence_median_us,
+               b.sequence_max_us, b.cold_median_us / mv, b.cold_max_us / mv, b.sequence_median_us / mv, b.sequence_max_us / mv,
+               percent, b.capped_steps, b.capped_steps > 0 ? fmt::format(" (slowest {:.1f} µs)", b.capped_max_us) : "");
+    std::fprintf(f, "%s\n",
+                 fmt::format("{},{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.4g}",
+                             run.spec.Id(), c.name, c.num_decision_variables, c.sample_time, b.steps, b.repetitions,
+                             b.matvec_us, b.cold_median_us, b.cold_max_us, b.sequence_median_us, b.sequence_max_us,
+                             b.cold_median_us / mv, b.cold_max_us / mv, b.sequence_median_us / mv, b.sequence_max_us / mv,
+                             percent, b.capped_steps, b.capped_max_us)
+                     .c_str());
+  }
+  std::fclose(f);
+  fmt::print("bench: {}\n", path);
+}
+
 int Run(int argc, char** argv) {
-  CLI::App app{"holdfast-validate: closed-loop validation of the generated koch2017 and bluerov2_heavy controllers "
-               "(docs/validation.md, docs/vehicles.md)."};
+  CLI::App app{"holdfast-validate: closed-loop validation of generated controllers on scenario files (docs/scenarios.md, "
+               "docs/validation.md)."};
   std::string out = "out/validation";
-  std::vector<std::string> scenarios{"pitch", "surge", "arm_bluerov2"};
-  std::vector<std::string> controllers{"open_loop", "pilim", "mpc", "mpc_offset_free"};
-  std::vector<double> certainties{100, 99, 95, 90, 80, 70, 50, 0};
-  bool no_plots = false;
-  bool no_extensions = false;
-  double rate_limit = kGeneratedRateLimit, thruster_lag = 0.1;
-  int log_every = 10;
+  std::vector<std::string> scenarios{"pitch", "surge", "pitch_thruster_lag", "surge_thruster_lag", "arm_bluerov2"};
+  std::vector<std::string> controllers;
+  std::vector<double> certainties;
+  bool no_plots = false, thesis_only = false, list = false;
+  int log_every = 10, bench = 0;
   app.add_option("--out", out, "output folder")->capture_default_str();
-  app.add_option("--scenario", scenarios, "scenarios to run: pitch, surge, arm_bluerov2")->capture_default_str()
-      ->check(CLI::IsMember({"pitch", "surge", "arm_bluerov2"}));
-  app.add_option("--controller", controllers, "controllers: open_loop, pilim, mpc, mpc_offset_free")->capture_default_str()
-      ->check(CLI::IsMember({"open_loop", "pilim", "mpc", "mpc_offset_free"}));
-  app.add_option("--certainty", certainties, "MPC certainty factors c [%] (arm_bluerov2 default: 100 50 0)")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  app.add_option("--log-every", log_every, "plant steps (1 ms) between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--scenario", scenarios, "scenario files, or names of files in " HOLDFAST_SCENARIOS_DIR)->capture_default_str();
+  app.add_option("--controller", controllers,
+                 "run only these controllers: labels or names from the scenario, open_loop, pilim, or any registered "
+                 "generated controller (--list)");
+  app.add_option("--certainty", certainties, "preview certainty factors c [%] for every scenario (default: each scenario's)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--log-every", log_every, "plant steps between logged rows")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", no_plots, "write CSVs only");
-  app.add_flag("--thesis-only", no_extensions, "skip the rate-limit / thruster-lag runs");
-  app.add_option("--rate-limit", rate_limit, "rate limit of the extension runs [N per 0.2 s]")->capture_default_str();
-  app.add_option("--thruster-lag", thruster_lag, "thruster time constant of the extension runs [s]")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+  app.add_flag("--thesis-only", thesis_only, "the default scenarios without the thruster-lag and arm runs (pitch, surge)");
+  app.add_option("--bench", bench, "then time each generated controller's Step on its runs' samples, N timings per step")
+      ->expected(0, 1)->default_str("50")->check(CLI::Range(1, 100000));
+  app.add_flag("--list", list, "list the registered generated controllers and exit");
   std::string campaign_file, shard = "0/1";
   std::vector<std::string> merge_files;
   int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
@@ -111,44 +152,35 @@ int Run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  if (app.count("--bench") > 0 && bench == 0) bench = 50;
+  if (list) {
+    for (const RegisteredController& c : RegisteredControllers()) {
+      fmt::print("{:<32} {:<6} {} inputs, N = {}, Ts = {} s, {} variables  (spec {})\n", c.name, c.scalar, c.num_inputs, c.horizon,
+                 c.sample_time, c.num_decision_variables, c.spec_path);
+    }
+    return 0;
+  }
   if (!campaign_file.empty()) return RunCampaignCommand(campaign_file, shard, jobs, app.count("--out") > 0 ? out : "");
   if (!merge_files.empty()) {
     if (app.count("--out") == 0) throw std::invalid_argument("--merge: no --out folder. Fix: add --out <folder> for the merged runs and table");
     return MergeCommand(merge_files, out);
   }
+  if (thesis_only) {
+    if (app.count("--scenario") > 0) throw std::invalid_argument("--thesis-only: also --scenario given. Fix: use one of them");
+    scenarios = {"pitch", "surge"};
+  }
 
-  const auto add_runs = [&](const Scenario& scenario, const std::vector<double>& percentages, std::vector<RunSpec>& to) {
-    for (const std::string& c : controllers) {
-      if (c == "mpc" || c == "mpc_offset_free") {
-        const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
-        for (double certainty : percentages) to.push_back({scenario, kind, certainty / 100.0, log_every, 0.0, 0.0});
-      } else {
-        to.push_back({scenario, c == "pilim" ? ControllerKind::kPilim : ControllerKind::kOpenLoop, 0.0, log_every, 0.0, 0.0});
-      }
-    }
-  };
   std::vector<RunSpec> specs;
   for (const std::string& name : scenarios) {
-    if (name == "pitch" || name == "surge") add_runs(name == "pitch" ? PitchScenario() : SurgeScenario(), certainties, specs);
-  }
-  // Beyond the thesis: a thruster rate limit in the controllers and a first-order thruster lag in
-  // the plant, for MPC and offset-free MPC at full and no preview, and PILIM (same lag, slew-limited).
-  if (!no_extensions) {
-    for (const std::string& name : scenarios) {
-      if (name != "pitch" && name != "surge") continue;  // no thruster-aware BlueROV2 controller
-      const Scenario scenario = name == "pitch" ? PitchScenario() : SurgeScenario();
-      for (const std::string& c : controllers) {
-        if (c == "pilim") specs.push_back({scenario, ControllerKind::kPilim, 0.0, log_every, rate_limit, thruster_lag});
-        if (c != "mpc" && c != "mpc_offset_free") continue;
-        const ControllerKind kind = c == "mpc" ? ControllerKind::kMpc : ControllerKind::kMpcOffsetFree;
-        for (double certainty : {1.0, 0.0}) specs.push_back({scenario, kind, certainty, log_every, rate_limit, thruster_lag});
-      }
+    Scenario scenario = ParseScenarioFile(ResolveScenarioPath(name, HOLDFAST_SCENARIOS_DIR));
+    if (!certainties.empty()) {
+      scenario.certainties.clear();
+      for (double c : certainties) scenario.certainties.push_back(c / 100.0);
     }
-  }
-  // Beyond the thesis, after its runs: the BlueROV2 Heavy with the Reach Alpha 5 (docs/vehicles.md),
-  // at c = 100, 50, 0 % unless --certainty is given.
-  if (std::find(scenarios.begin(), scenarios.end(), "arm_bluerov2") != scenarios.end()) {
-    add_runs(ArmBlueRov2Scenario(), app.count("--certainty") > 0 ? certainties : std::vector<double>{100, 50, 0}, specs);
+    for (RunSpec& spec : ScenarioRuns(scenario, controllers, log_every)) {
+      spec.keep_step_inputs = bench > 0;
+      specs.push_back(std::move(spec));
+    }
   }
   std::filesystem::create_directories(out);
   std::vector<RunResult> runs;
@@ -156,22 +188,19 @@ int Run(int argc, char** argv) {
     RunResult run = RunClosedLoop(specs[i]);
     const std::string csv = fmt::format("{}/{}.csv", out, run.spec.Id());
     WriteRunCsv(csv, run);
-    if (run.spec.scenario.arm) {
-      fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |phi| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1,
-                 specs.size(), run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_phi_deg,
-                 run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
-    } else {
-      fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m -> {}\n", i + 1, specs.size(),
-                 run.spec.Id(), run.metrics.peak_abs_theta_deg, run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m, csv);
-    }
+    const RunMetrics& m = run.metrics;
+    fmt::print("[{:2}/{}] {:<36} peak |theta| {:.4g} deg, |phi| {:.4g} deg, |x| {:.4g} m, |z| {:.4g} m, settled {:.4g} s -> {}\n",
+               i + 1, specs.size(), run.spec.Id(), m.peak_abs_theta_deg, m.peak_abs_phi_deg, m.peak_abs_x_m, m.peak_abs_z_m,
+               m.settle_time_s, csv);
     run.rows.clear();  // the CSV has them; keep memory flat
     runs.push_back(std::move(run));
   }
   WriteSummaryCsv(out + "/summary.csv", runs);
-  fmt::print("\n{}\nsummary: {}/summary.csv\n", ComparisonTable(runs), out);
+  WriteMetricsCsv(out + "/metrics.csv", runs);
+  fmt::print("\n{}\nsummary: {}/summary.csv, metrics: {}/metrics.csv\n", ComparisonTable(runs), out, out);
+  if (bench > 0) BenchCommand(runs, bench, out);
   if (!no_plots) {
-    const std::string script = HOLDFAST_SOURCE_DIR "/scripts/plot_validation.py";
-    const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", script, out);
+    const std::string command = fmt::format("/usr/bin/python3 '{}' '{}'", HOLDFAST_PLOT_SCRIPT, out);
     if (std::system(command.c_str()) != 0) {
       fmt::print(stderr, "holdfast-validate: warning: plotting failed ({}); the CSVs are complete\n", command);
     } else {

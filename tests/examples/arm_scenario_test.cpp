@@ -1,4 +1,4 @@
-// The BlueROV2 Heavy with its Reach Alpha 5 at work (examples/validation/arm_scenario.hpp), short
+// The BlueROV2 Heavy with its Reach Alpha 5 at work (scenarios/arm_bluerov2.toml), short
 // enough for ctest: the MPC's static offset without preview against the linear closed loop, the
 // order of the controllers, and no bound or iteration cap reached.
 #include <doctest/doctest.h>
@@ -7,7 +7,8 @@
 
 #include <Eigen/LU>
 
-#include "arm_scenario.hpp"
+#include "closed_loop.hpp"
+#include "scenario_runs.hpp"
 #include "holdfast/gen/generate.hpp"
 #include "holdfast/gen/spec.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-RunResult Run(ControllerKind kind, double certainty) { return RunClosedLoop(RunSpec{ArmBlueRov2Scenario(), kind, certainty, 100}); }
+RunResult Run(const char* label, double certainty) { return RunLabel(LoadScenario("arm_bluerov2"), label, certainty); }
 
 }  // namespace
 
@@ -28,12 +29,8 @@ TEST_CASE("Arm scenario: without preview the MPC holds the stowed arm at the lin
   // the 0.7° offset, O(θ²) ≈ 1e-4 relative; tolerance 2e-3.
   const gen::GeneratedController g = gen::Generate(gen::ParseSpecFile(HOLDFAST_SOURCE_DIR "/specs/bluerov2_heavy.toml"));
   const Eigen::MatrixXd kx = -(g.qp.hessian_inverse * g.qp.state_map).topRows(8);
-  const Scenario scenario = ArmBlueRov2Scenario();
-  const auto tilted = [&](double roll, double pitch) {
-    const double gravity = scenario.arm->hydrodynamics().gravity;
-    return scenario.arm->WrenchAt(0.0, gravity * Eigen::Vector3d(-std::sin(pitch), std::cos(pitch) * std::sin(roll),
-                                                                  std::cos(pitch) * std::cos(roll)));
-  };
+  const Scenario scenario = LoadScenario("arm_bluerov2");
+  const auto tilted = [&](double roll, double pitch) { return scenario.Disturbance(0.0, scenario.GravityBody(roll, pitch)); };
   Eigen::MatrixXd tilt = Eigen::MatrixXd::Zero(6, 12);
   const double h = 1e-5;
   tilt.col(9) = (tilted(h, 0.0) - tilted(-h, 0.0)) / (2.0 * h);
@@ -41,7 +38,7 @@ TEST_CASE("Arm scenario: without preview the MPC holds the stowed arm at the lin
   const Eigen::MatrixXd closed =
       Eigen::MatrixXd::Identity(12, 12) - g.discrete.state - g.discrete.input * kx - g.discrete.disturbance * tilt;
   const Eigen::VectorXd offset = closed.partialPivLu().solve(g.discrete.disturbance * scenario.Disturbance(0.0));
-  const RunResult none = Run(ControllerKind::kMpc, 0.0);
+  const RunResult none = Run("mpc", 0.0);
   CHECK(none.metrics.final_theta_deg == doctest::Approx(offset(10) * kRadToDeg).epsilon(2e-3).scale(1e-12));
   CHECK(none.metrics.final_x_m == doctest::Approx(offset(6)).epsilon(2e-3).scale(1e-12));
   CHECK(none.rows.back().state(9) == doctest::Approx(offset(9)).epsilon(2e-3).scale(1e-12));
@@ -52,10 +49,10 @@ TEST_CASE("Arm scenario: without preview the MPC holds the stowed arm at the lin
 }
 
 TEST_CASE("Arm scenario: full preview beats PILIM, which beats no preview, and offset-free MPC and PILIM return to the origin") {
-  const RunResult full = Run(ControllerKind::kMpc, 1.0);
-  const RunResult none = Run(ControllerKind::kMpc, 0.0);
-  const RunResult pilim = Run(ControllerKind::kPilim, 0.0);
-  const RunResult offset_free = Run(ControllerKind::kMpcOffsetFree, 0.0);
+  const RunResult full = Run("mpc", 1.0);
+  const RunResult none = Run("mpc", 0.0);
+  const RunResult pilim = Run("pilim", 0.0);
+  const RunResult offset_free = Run("mpc_offset_free", 0.0);
   CHECK(full.metrics.peak_abs_theta_deg < 0.02);
   CHECK(full.metrics.peak_abs_theta_deg < pilim.metrics.peak_abs_theta_deg);
   CHECK(pilim.metrics.peak_abs_theta_deg < none.metrics.peak_abs_theta_deg);
@@ -73,7 +70,7 @@ TEST_CASE("Arm scenario: full preview beats PILIM, which beats no preview, and o
 
 TEST_CASE("Arm scenario: open loop, trimmed for the stowed arm, tilts the vehicle by tens of degrees") {
   // The reach adds ~1.3 N m of nose-down moment against 1.3 N m/rad of hydrostatic stiffness.
-  const RunResult open = Run(ControllerKind::kOpenLoop, 0.0);
+  const RunResult open = Run("open_loop", 0.0);
   CHECK(open.metrics.peak_abs_theta_deg > 30.0);
   CHECK(open.rows.front().state.tail<6>().cwiseAbs().maxCoeff() < 1e-12);  // it starts at the equilibrium
 }

@@ -12,9 +12,12 @@
 #include <vector>
 
 #include "campaign.hpp"
+#include "scenario_runs.hpp"
 
 namespace holdfast::validation {
 namespace {
+
+const std::string kScenarios = HOLDFAST_SOURCE_DIR "/scenarios";
 
 const char* kSmall = R"(
 [campaign]
@@ -41,7 +44,7 @@ std::string Replace(std::string text, const std::string& from, const std::string
 
 std::string ParseError(const std::string& text) {
   try {
-    ParseCampaignText(text, "bad.toml");
+    ParseCampaignText(text, "bad.toml", kScenarios);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -53,15 +56,19 @@ TEST_CASE("Campaign file: errors name the file, the field, the value and the fix
   CHECK(ParseError(Replace(kSmall, "runs = 2", "runs = 2\nrun = 3")).find("bad.toml: [campaign].run: unknown key") == 0);
   CHECK(ParseError(Replace(kSmall, "parameter_spread = 0.2", "parameter_spread = 1.5"))
             .find("[[case]] #2.parameter_spread: 1.5 is outside [0, 0.9]. Fix: give the relative spread") != std::string::npos);
-  CHECK(ParseError(Replace(kSmall, "\"F3\"", "\"F9\"")).find("[[case]] #2.failed_thruster: unknown thruster \"F9\"") != std::string::npos);
-  CHECK(ParseError(Replace(kSmall, "\"pilim\"", "\"lqr\"")).find("[campaign].controllers: unknown name \"lqr\"") != std::string::npos);
+  // Thruster names belong to the vehicle: checked when the run knows it.
+  CHECK_THROWS_WITH_AS(MakeCampaignRun(ParseCampaignText(Replace(kSmall, "\"F3\"", "\"F9\""), "bad.toml", kScenarios), 4),
+                       doctest::Contains("failed_thruster: the vehicle has no thruster \"F9\". Fix: use \"random\" or one of F1, F2"),
+                       std::invalid_argument);
+  CHECK(ParseError(Replace(kSmall, "\"pilim\"", "\"lqr\"")).find("[campaign].controllers: scenario \"pitch\" has no controller \"lqr\"") != std::string::npos);
+  CHECK(ParseError(Replace(kSmall, "[\"pitch\"]", "[\"pitchh\"]")).find("[campaign].scenarios: scenario \"pitchh\": ") != std::string::npos);
   CHECK(ParseError(Replace(kSmall, "name = \"mixed\"", "name = \"nominal\"")).find("\"nominal\" names two cases") != std::string::npos);
   CHECK(ParseError(Replace(kSmall, "measurement_delay = 0.2", "measurement_delay = 0.0005"))
             .find("0.0005 s is not a multiple of the 1 ms plant step") != std::string::npos);
   CHECK(ParseError(Replace(kSmall, "[campaign]", "[campaing]")).find("[campaing]: unknown table") != std::string::npos);
   CHECK(ParseError(Replace(kSmall, "measurement_delay = 0.2", "noise = { position = 0.1 }"))
             .find("[[case]] #2.noise.position: unknown key") != std::string::npos);
-  CHECK_THROWS_WITH_AS(ParseCampaignFile("/nonexistent/c.toml"), doctest::Contains("cannot read campaign file \"/nonexistent/c.toml\""),
+  CHECK_THROWS_WITH_AS(ParseCampaignFile("/nonexistent/c.toml", kScenarios), doctest::Contains("cannot read campaign file \"/nonexistent/c.toml\""),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(ParseShard("3/3"), doctest::Contains("is not i/n with 0 <= i < n"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(ParseShard("1-3"), doctest::Contains("is not i/n"), std::invalid_argument);
@@ -70,7 +77,7 @@ TEST_CASE("Campaign file: errors name the file, the field, the value and the fix
 }
 
 TEST_CASE("Campaign runs: numbered case, scenario, controller, seed, and the controllers share each seed's draws") {
-  const Campaign c = ParseCampaignText(kSmall, "small.toml");
+  const Campaign c = ParseCampaignText(kSmall, "small.toml", kScenarios);
   REQUIRE(c.TotalRuns() == 2 * 1 * 2 * 2);
   const CampaignRun mpc = MakeCampaignRun(c, 4 + 1), pilim = MakeCampaignRun(c, 4 + 2 + 1);  // case "mixed", seed index 1
   CHECK(mpc.case_index == 1);
@@ -78,19 +85,22 @@ TEST_CASE("Campaign runs: numbered case, scenario, controller, seed, and the con
   CHECK(pilim.controller_index == 1);
   CHECK(mpc.seed_index == 1);
   CHECK(mpc.seed == pilim.seed);
-  CHECK(mpc.spec.faults.plant.inertia == pilim.spec.faults.plant.inertia);
+  CHECK(mpc.spec.faults.perturbed);
+  CHECK(mpc.spec.faults.mass == pilim.spec.faults.mass);
+  CHECK(mpc.spec.faults.added_mass == pilim.spec.faults.added_mass);
   CHECK(mpc.spec.faults.failed_thruster == 2);
   CHECK(mpc.spec.faults.measurement_delay == 0.2);
   CHECK(mpc.seed != MakeCampaignRun(c, 4).seed);
-  for (double k : mpc.spec.faults.plant.damping) CHECK(std::abs(k - 1.0) <= 0.2);
-  CHECK(mpc.spec.faults.plant.damping != std::array<double, 6>{1, 1, 1, 1, 1, 1});
+  for (double k : mpc.spec.faults.damping) CHECK(std::abs(k - 1.0) <= 0.2);
+  CHECK(mpc.spec.faults.damping != std::array<double, 6>{1, 1, 1, 1, 1, 1});
   // The nominal case is the appendix exactly, and its draws do not depend on the other cases.
-  CHECK(MakeCampaignRun(c, 0).spec.faults.plant.inertia == std::array<double, 6>{1, 1, 1, 1, 1, 1});
+  CHECK(!MakeCampaignRun(c, 0).spec.faults.perturbed);
+  CHECK(MakeCampaignRun(c, 0).spec.faults.added_mass == std::array<double, 6>{1, 1, 1, 1, 1, 1});
   CHECK(MakeCampaignRun(c, 0).spec.faults.failed_thruster == -1);
 }
 
 TEST_CASE("Campaign faults: a one-sample delay and a failed heave thruster degrade the loop, zero noise changes nothing") {
-  RunSpec nominal{PitchScenario(), ControllerKind::kMpc, 1.0, 1000};
+  RunSpec nominal = LabelSpec(LoadScenario("pitch"), "mpc", 1.0, 1000);
   nominal.scenario.duration = 12.0;
   const RunMetrics base = RunClosedLoop(nominal).metrics;
   RunSpec zero_noise = nominal;
@@ -110,7 +120,7 @@ TEST_CASE("Campaign faults: a one-sample delay and a failed heave thruster degra
   CHECK(m.invalid_samples == 0);
 
   RunSpec noisy = nominal;
-  noisy.faults.noise_sigma(Model::kPitch) = 0.5 * 3.14159265358979323846 / 180.0;
+  noisy.faults.noise_sigma(10) = 0.5 * 3.14159265358979323846 / 180.0;
   noisy.faults.noise_seed = 1;
   const double a = RunClosedLoop(noisy).metrics.peak_abs_theta_deg;
   CHECK(RunClosedLoop(noisy).metrics.peak_abs_theta_deg == a);  // seeded: reproducible
@@ -144,7 +154,7 @@ std::vector<std::vector<std::string>> CsvFields(const std::filesystem::path& pat
 }
 
 TEST_CASE("Campaign shards: three shards on one or two threads merge into the unsharded campaign, every field equal but CPU time") {
-  const Campaign c = ParseCampaignText(kDrawn, "drawn.toml");
+  const Campaign c = ParseCampaignText(kDrawn, "drawn.toml", kScenarios);
   REQUIRE(c.TotalRuns() == 3 * 1 * 2 * 2);
   const auto all = RunCampaign(c, Shard{0, 1}, 2, nullptr);
   std::vector<std::vector<CampaignRow>> shards;
