@@ -58,3 +58,5 @@ if(HOLDFAST_BUILD_TESTS)
   find_package(doctest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+holdfast_install_host()  # generator, validation, target images, CMake functions (find_package(holdfast) on the host)

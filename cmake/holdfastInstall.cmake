@@ -44,3 +44,48 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/holdfastConfigVersion.cma
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/holdfastConfig.cmake ${PROJECT_BINARY_DIR}/holdfastConfigVersion.cmake
         DESTINATION ${HOLDFAST_INSTALL_CMAKEDIR} COMPONENT holdfast_runtime)
+
+# Host tools (component holdfast_host, when the generator and the examples are built): the
+# generator, the validation library and its tool's sources, the models, the scenarios and the
+# CMake functions, so that a project of the user's can
+#
+#   find_package(holdfast 0.1 REQUIRED)                      # CMAKE_PREFIX_PATH=<prefix>
+#   holdfast_add_controller(my_rov SPEC my_rov.toml)         # generates at build time
+#   holdfast_add_validation_tool(my-rov-validate CONTROLLERS my_rov)
+#
+# (docs/your-vehicle.md). Called from the top-level CMakeLists.txt after the examples.
+function(holdfast_install_host)
+  install(FILES ${PROJECT_SOURCE_DIR}/cmake/holdfastFunctions.cmake DESTINATION ${HOLDFAST_INSTALL_CMAKEDIR}
+          COMPONENT holdfast_runtime)
+  if(NOT TARGET holdfast-generate OR NOT TARGET holdfast_validation)
+    return()
+  endif()
+  install(TARGETS holdfast_models holdfast_generator holdfast-generate holdfast_validation EXPORT holdfastHostTargets
+          COMPONENT holdfast_host ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT holdfastHostTargets NAMESPACE holdfast:: DESTINATION ${HOLDFAST_INSTALL_CMAKEDIR} COMPONENT holdfast_host)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/include/ ${PROJECT_SOURCE_DIR}/generator/include/ DESTINATION include
+          COMPONENT holdfast_host FILES_MATCHING PATTERN "*.hpp")
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/validation/ DESTINATION include/holdfast/validation COMPONENT holdfast_host
+          FILES_MATCHING PATTERN "*.hpp")
+  install(FILES ${PROJECT_SOURCE_DIR}/examples/validation/main.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/holdfast/validation
+          COMPONENT holdfast_host)
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_validation.py DESTINATION ${CMAKE_INSTALL_DATADIR}/holdfast
+          COMPONENT holdfast_host)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/holdfast/scenarios COMPONENT holdfast_host)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/vehicles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/holdfast/vehicles COMPONENT holdfast_host)
+  # Target images for any controller (targets.py count): the driver, the firmware project, the
+  # start-up code, the toolchain files and the QEMU instruction-count plugin.
+  set(targets ${PROJECT_SOURCE_DIR}/tests/targets)
+  set(share_targets ${CMAKE_INSTALL_DATADIR}/holdfast/targets)
+  install(FILES ${targets}/targets.py ${targets}/scenario_steps.cpp ${targets}/footprint.cpp ${targets}/line.hpp
+                ${targets}/platform.h ${targets}/platform_hosted.c ${targets}/startup_cortex_m.c ${targets}/mps2.ld
+          DESTINATION ${share_targets} COMPONENT holdfast_host)
+  install(FILES ${targets}/firmware/CMakeLists.txt DESTINATION ${share_targets}/firmware COMPONENT holdfast_host)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/cmake/toolchains/ DESTINATION ${share_targets}/toolchains COMPONENT holdfast_host)
+  if(NOT TARGET holdfast_icount)
+    add_library(holdfast_icount MODULE ${targets}/icount_plugin.cpp)  # QEMU TCG plugin, loaded by qemu-*
+    target_compile_features(holdfast_icount PRIVATE cxx_std_17)
+    target_link_libraries(holdfast_icount PRIVATE holdfast::warnings)
+  endif()
+  install(TARGETS holdfast_icount LIBRARY DESTINATION ${share_targets} COMPONENT holdfast_host)
+endfunction()

@@ -16,7 +16,7 @@ add_library(holdfast_generator STATIC
   src/vehicle_file.cpp
   src/write.cpp)
 add_library(holdfast::generator ALIAS holdfast_generator)
-target_include_directories(holdfast_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(holdfast_generator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 if(TARGET NLopt::nlopt_cxx)
   set(holdfast_nlopt NLopt::nlopt_cxx)
 else()
@@ -24,10 +24,13 @@ else()
 endif()
 target_link_libraries(holdfast_generator
   PUBLIC holdfast::models holdfast::runtime Eigen3::Eigen
-  PRIVATE holdfast::warnings fmt::fmt ${holdfast_nlopt} tomlplusplus::tomlplusplus)
+  PRIVATE $<BUILD_INTERFACE:holdfast::warnings> fmt::fmt ${holdfast_nlopt} tomlplusplus::tomlplusplus)
 target_compile_features(holdfast_generator PUBLIC cxx_std_17)
 # Registered vehicle files (models/registry.hpp) are read from the source tree.
 set_source_files_properties(src/vehicle_file.cpp PROPERTIES COMPILE_DEFINITIONS HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(holdfast-generate src/main.cpp)
 target_link_libraries(holdfast-generate PRIVATE holdfast::generator holdfast::warnings fmt::fmt CLI11::CLI11)
+add_executable(holdfast::generate ALIAS holdfast-generate)
+set_target_properties(holdfast_generator PROPERTIES EXPORT_NAME generator)
+set_target_properties(holdfast-generate PROPERTIES EXPORT_NAME generate)

@@ -13,7 +13,7 @@ target_include_directories(holdfast_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_
                            $<INSTALL_INTERFACE:include/holdfast/validation>)
 target_link_libraries(holdfast_validation
   PUBLIC holdfast::models holdfast::runtime holdfast::generator fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads
-  PRIVATE holdfast::warnings)
+  PRIVATE $<BUILD_INTERFACE:holdfast::warnings>)
 set_target_properties(holdfast_validation PROPERTIES EXPORT_NAME validation)
 
 # The project's own tool: every checked-in controller.

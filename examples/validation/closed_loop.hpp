@@ -32,6 +32,7 @@ struct SampleRecord {
   /// The step's arguments, for re-timing it (--bench): x, x_ref (kNumStates each), then the
   /// preview column by column. Kept only when the run asks for it (RunSpec::keep_step_inputs).
   std::vector<double> inputs;
+  std::vector<double> thrust;  ///< the step's output (with `inputs`)
 };
 
 /// What a campaign (or a scenario's [faults]) does to the loop (docs/reliability.md); the

@@ -221,6 +221,7 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
         for (int j = 0; j < D::kHorizon; ++j) {
           for (int i = 0; i < D::kNumPreviewed; ++i) r.inputs.push_back(static_cast<double>(preview(i, j)));
         }
+        for (int i = 0; i < D::kNumInputs; ++i) r.thrust.push_back(held_(i));
       }
       samples_.push_back(std::move(r));
     }

@@ -3,3 +3,11 @@ if(TARGET holdfast_validation)
     SOURCES closed_loop_test.cpp arm_scenario_test.cpp campaign_test.cpp
     LIBS holdfast-validate_controllers holdfast::generator)
 endif()
+
+# docs/your-vehicle.md end to end from an installed package, in a temporary folder (its script
+# says what it checks); SKIPPED without the cross tools for its Cortex-M7 step.
+if(TARGET holdfast-validate)
+  add_test(NAME your_vehicle_walkthrough
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(your_vehicle_walkthrough PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
+endif()

@@ -29,7 +29,7 @@ add_custom_command(OUTPUT ${holdfast_vectors_dir}/stamp
   COMMENT "Writing the target test vectors")
 add_custom_target(holdfast_target_vectors ALL DEPENDS ${holdfast_vectors_dir}/stamp)
 
-add_library(holdfast_icount MODULE icount_plugin.cpp)  # QEMU TCG plugin, loaded by qemu-*
+add_library(holdfast_icount MODULE icount_plugin.cpp)  # QEMU TCG plugin, loaded by qemu-* (installed: cmake/holdfastInstall.cmake)
 target_compile_features(holdfast_icount PRIVATE cxx_std_17)
 target_link_libraries(holdfast_icount PRIVATE holdfast::warnings)
 

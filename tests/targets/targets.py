@@ -15,6 +15,9 @@ those tests and `report`):
   symbols   no heap, exception or C++-runtime symbol in the controllers and images of a target
   float     float controller against double on the host, within the documented tolerance
   consumer  build and run examples/firmware_consumer against the installed host package
+  count     any controller: build its image from its generated folder and the steps of one of its
+            runs (holdfast-validate --target-vectors), run it, print flash, RAM, stack and the
+            instructions per step against its sample time (docs/your-vehicle.md)
   report    the docs/targets.md tables from the results; --check fails on a missed target or a
             missing result, and exits with 77 (skipped) when a target was skipped or not run
   skip      print why a target is skipped and exit with 77 (ctest SKIP_RETURN_CODE)
@@ -703,6 +706,94 @@ def cmd_report(a):
     return 0
 
 
+# ---------------------------------------------------------------------------------------------
+def default_path(*candidates):
+    """The first existing path among the candidates (source tree, then installed layout)."""
+    for c in candidates:
+        if os.path.exists(c):
+            return os.path.abspath(c)
+    return None
+
+
+def cmd_count(a):
+    t = TARGETS[a.target]
+    here = os.path.dirname(os.path.abspath(__file__))
+    source = a.source or os.path.join(here, "firmware")
+    toolchains = a.toolchains or default_path(os.path.join(here, "..", "..", "cmake", "toolchains"), os.path.join(here, "toolchains"))
+    plugin = a.plugin or default_path(os.path.join(here, "libholdfast_icount.so"))
+    missing = [tool for tool in ([t.tool("gcc"), t.tool("nm"), t.tool("size")] if t.qemu else []) + ([t.qemu] if t.qemu else [])
+               if shutil.which(tool) is None]
+    if missing:
+        log(f"SKIPPED: target {a.target}: {' '.join(missing)} not found (holdfast's scripts/setup --cross installs them)")
+        return SKIP
+    if t.qemu and not plugin:
+        raise SystemExit("count: no instruction-count plugin. Fix: give --plugin <libholdfast_icount.so>")
+    name = os.path.basename(os.path.normpath(a.controller_dir))
+    build = os.path.join(a.work, "images")
+    run([CMAKE, "-S", source, "-B", build, *cmake_common(t, toolchains),
+         f"-DHOLDFAST_TARGET_RUNTIME_INCLUDE={os.path.join(a.prefix, 'include')}",
+         f"-DHOLDFAST_TARGET={a.target}", f"-DHOLDFAST_TARGET_CONTROLLER_DIR={a.controller_dir}",
+         f"-DHOLDFAST_TARGET_SCENARIO_VECTORS={a.vectors}"], stdout=subprocess.DEVNULL)
+    images = [f"scenario_steps_{name}"] + ([f"footprint_{name}"] if t.bare_metal else [])
+    run([CMAKE, "--build", build, "-j", JOBS, "--target", *images], stdout=subprocess.DEVNULL)
+    image = os.path.join(build, images[0])
+    counts_file = os.path.join(a.work, f"{a.target}_{name}.icount")
+    if os.path.exists(counts_file):
+        os.remove(counts_file)
+    cmd = [image]
+    if t.qemu:
+        begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
+        end = symbol_address(t.tool("nm"), image, "hf_marker_end")
+        spec = f"{plugin},begin={begin},end={end},out={counts_file}"
+        if t.kind == "qemu-system":
+            cmd = [t.qemu, "-M", t.board, "-display", "none", "-monitor", "none", "-serial", "none",
+                   "-chardev", "stdio,id=semihosting", "-semihosting-config",
+                   "enable=on,target=native,chardev=semihosting", "-plugin", spec, "-kernel", image]
+        else:
+            cmd = [t.qemu, "-plugin", spec, image]
+    p = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=a.timeout)
+    with open(os.path.join(a.work, f"{a.target}_{name}.txt"), "w") as f:
+        f.write(p.stdout)
+    steps, info = parse_output(p.stdout)
+    for line in p.stdout.splitlines():
+        if line.startswith("FAIL"):
+            log(line)
+    ok = p.returncode == 0
+    if t.qemu:
+        with open(counts_file) as f:
+            regions = [int(l.split()[1]) for l in f if l.startswith("region")]
+        if len(regions) != len(steps) + 1:
+            raise SystemExit(f"FAIL count {a.target} {name}: {len(regions)} counted regions for {len(steps)} steps")
+        for s_, r in zip(steps, regions[1:]):
+            s_["instructions"] = r - regions[0]
+    result = {"target": a.target, "controller": name, "sample_time_s": a.sample_time, "info": info, "ok": ok,
+              "compiler": first_line([t.tool("gcc") if t.qemu else "g++", "--version"])}
+    log(f"{t.title}: {name}, {sum(s_['set'] == 'scenario' for s_ in steps)} steps of its run"
+        f"{'' if ok else ' - FAILED (see the FAIL lines)'}")
+    if t.bare_metal:
+        fp = footprint(t, os.path.join(build, f"footprint_{name}"))
+        result["footprint"] = fp
+        log(f"  footprint image: flash {fp['flash']} B (controller data {fp['problem_data']} B), RAM {fp['ram']} B "
+            f"(workspace {info.get('workspace_bytes')} B); stack per step {info.get('step_stack_bytes')} B")
+    for group, title in (("scenario", "in order, warm start"), ("cap", "every solve at both iteration caps")):
+        counted = [s_["instructions"] for s_ in steps if s_["set"] == group and "instructions" in s_]
+        if not counted:
+            continue
+        med, worst = statistics.median(counted), max(counted)
+        result[group] = {"median": med, "max": worst}
+        line = f"  {title}: instructions per step median {med:.0f}, max {worst}"
+        if t.clock_mhz:
+            lo, hi = (worst * c / (t.clock_mhz * 1e6) for c in t.cpi)
+            line += (f"; at {t.clock_mhz} MHz and {t.cpi[0]}-{t.cpi[1]} cycles per instruction the max takes "
+                     f"{lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / a.sample_time:.2g}-{100 * hi / a.sample_time:.2g} % "
+                     f"of the {a.sample_time} s sample time")
+            result[group]["max_percent_of_sample"] = [100 * lo / a.sample_time, 100 * hi / a.sample_time]
+        log(line)
+    with open(os.path.join(a.work, f"{a.target}_{name}.json"), "w") as f:
+        json.dump(result, f, indent=1)
+    return 0 if ok else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -745,6 +836,17 @@ def main():
     p.add_argument("--source", required=True)
     p.add_argument("--build", required=True)
     p.add_argument("--prefix", required=True)
+    p = sub.add_parser("count")
+    p.add_argument("--target", required=True, choices=TARGETS)
+    p.add_argument("--controller-dir", required=True, help="the controller's generated folder (holdfast-generate --out)")
+    p.add_argument("--vectors", required=True, help="holdfast-validate --target-vectors output")
+    p.add_argument("--prefix", required=True, help="the installed holdfast (its runtime headers)")
+    p.add_argument("--work", required=True, help="build folder and results")
+    p.add_argument("--sample-time", type=float, required=True, help="the controller's Ts [s]")
+    p.add_argument("--source", help="tests/targets/firmware (default: next to this script)")
+    p.add_argument("--toolchains", help="cmake/toolchains (default: found next to this script)")
+    p.add_argument("--plugin", help="libholdfast_icount.so (default: next to this script)")
+    p.add_argument("--timeout", type=int, default=600)
     p = sub.add_parser("report")
     p.add_argument("--results", required=True)
     p.add_argument("--expected", required=True, help="expected.json of the build (tests/targets/CMakeLists.txt)")
@@ -756,12 +858,12 @@ def main():
     a = ap.parse_args()
     sys.dont_write_bytecode = True  # no __pycache__ in the source tree (report.py is imported)
     for key in ("source", "toolchains", "build", "prefix", "vectors", "images", "plugin", "results", "reference",
-                "package_build", "out", "expected"):
+                "package_build", "out", "expected", "controller_dir", "work"):
         if getattr(a, key, None):
             setattr(a, key, os.path.abspath(getattr(a, key)))
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     return {"clean": cmd_clean, "package": cmd_package, "image": cmd_image, "run": cmd_run, "symbols": cmd_symbols, "float": cmd_float,
-            "consumer": cmd_consumer, "report": cmd_report, "skip": cmd_skip}[a.cmd](a) or 0
+            "consumer": cmd_consumer, "report": cmd_report, "skip": cmd_skip, "count": cmd_count}[a.cmd](a) or 0
 
 
 if __name__ == "__main__":
