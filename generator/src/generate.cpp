@@ -1,5 +1,6 @@
 #include "holdfast/gen/generate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "holdfast/gen/limits.hpp"
 #include "holdfast/gen/sha256.hpp"
 
 namespace holdfast::gen {
@@ -98,6 +100,32 @@ GeneratedController Generate(const ControllerSpec& spec) {
     AddOffsetFreeTerms(*g.offset_free, spec, g.discrete, g.qp);
   }
 
+  // Iteration caps the spec left out, and the float accuracy check (docs/spec.md, [solver]).
+  const int nz = g.qp.horizon * g.qp.num_inputs;
+  const double condition = g.qp.eigenvalue_max / g.qp.eigenvalue_min;
+  if (g.spec.max_newton_iterations == kDerivedCap) {
+    g.spec.max_newton_iterations = DerivedNewtonCap(nz);
+    g.newton_cap_derived = true;
+  }
+  if (g.spec.max_gradient_iterations == kDerivedCap) {
+    g.spec.max_gradient_iterations = DerivedGradientCap(condition);
+    g.gradient_cap_derived = true;
+  }
+  g.worst_case_matvecs = 2.0 * g.spec.max_newton_iterations + g.spec.max_gradient_iterations + 10.0;
+  if (spec.scalar == ScalarType::kFloat) {
+    g.float_rounding_floor = FloatRoundingFloor(condition, g.input_lower, g.input_upper);
+    if (g.float_rounding_floor > spec.tolerance && !spec.accept_float_rounding) {
+      throw std::invalid_argument(fmt::format(
+          "{}: [controller].scalar = \"float\": cond(H) = {:.3g} makes float rounding alone worth about {:.3g} input units in "
+          "the certified bound of a first move of the inputs' half-range (u cond(H) |range/2|, u = 2^-24), above the tolerance "
+          "{:.3g}: steps would end at the iteration caps or as solved-inaccurate. Fix: use scalar = \"double\", a shorter horizon "
+          "(steps = {}), a larger input weight R or fewer inputs to lower cond(H) below {:.3g}; or a tolerance >= {:.3g}; or set "
+          "[solver].accept_float_rounding = true to generate it anyway (docs/spec.md)",
+          spec.source_path, condition, g.float_rounding_floor, spec.tolerance, std::max(1, spec.horizon / 2),
+          condition * spec.tolerance / g.float_rounding_floor, g.float_rounding_floor));
+    }
+  }
+
   std::string digest_input = fmt::format("holdfast-generate {}\nmodel {}\nspec {} bytes\n", kGeneratorVersion,
                                          g.model.name, spec.source_text.size());
   digest_input += spec.source_text;
@@ -106,6 +134,20 @@ GeneratedController Generate(const ControllerSpec& spec) {
   AppendBits(digest_input, g.continuous.disturbance);
   g.digest = Sha256Hex(digest_input);
   return g;
+}
+
+int DerivedNewtonCap(int num_variables) {
+  return static_cast<int>(std::clamp<long>(2L * num_variables, 80L, kMaxSolverIterations));
+}
+
+int DerivedGradientCap(double condition_number) {
+  const double cap = std::ceil(3.0 * std::sqrt(std::max(condition_number, 1.0)));
+  return static_cast<int>(std::clamp(cap, 300.0, static_cast<double>(kMaxSolverIterations)));
+}
+
+double FloatRoundingFloor(double condition_number, const Eigen::VectorXd& input_lower, const Eigen::VectorXd& input_upper) {
+  constexpr double kFloatUnitRoundoff = 5.9604644775390625e-8;  // 2⁻²⁴
+  return kFloatUnitRoundoff * condition_number * (0.5 * (input_upper - input_lower)).norm();
 }
 
 }  // namespace holdfast::gen

@@ -37,9 +37,20 @@ int Run(int argc, char** argv) {
     const std::size_t workspace = holdfast::runtime::MpcWorkspaceBytes(
         qp.num_states, qp.num_inputs, qp.num_previewed, qp.horizon, estimated,
         spec.scalar == holdfast::gen::ScalarType::kFloat ? sizeof(float) : sizeof(double));
+    const int nz = qp.horizon * qp.num_inputs;
     fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g}, workspace {} bytes of RAM)\n",
-               spec_path, out_folder, qp.horizon * qp.num_inputs, controller.trim.residual,
-               qp.eigenvalue_max / qp.eigenvalue_min, workspace);
+               spec_path, out_folder, nz, controller.trim.residual, qp.eigenvalue_max / qp.eigenvalue_min, workspace);
+    const auto& s = controller.spec;
+    fmt::print("holdfast-generate: iteration caps {} active-set{}, {} gradient{}; worst step at the caps about {:.0f} mat-vecs of "
+               "{}x{} ({:.3g} flop)\n",
+               s.max_newton_iterations, controller.newton_cap_derived ? " (derived: 2 Nz)" : "", s.max_gradient_iterations,
+               controller.gradient_cap_derived ? " (derived: 3 sqrt(cond H))" : "", controller.worst_case_matvecs, nz, nz,
+               controller.worst_case_matvecs * 2.0 * nz * nz);
+    if (spec.scalar == holdfast::gen::ScalarType::kFloat) {
+      fmt::print("holdfast-generate: float rounding floor about {:.3g} input units (tolerance {:.3g}){}\n",
+                 controller.float_rounding_floor, s.tolerance,
+                 controller.float_rounding_floor > s.tolerance ? ": accepted by [solver].accept_float_rounding" : "");
+    }
   }
   return 0;
 }

@@ -442,15 +442,25 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
 
   // [solver]
   const toml::table* solver = r.Table("solver", false);
-  if (solver) r.RejectUnknownKeys(*solver, "solver", {"max_newton_iterations", "max_gradient_iterations", "tolerance"});
-  const long default_newton = 80, default_gradient = 300;  // the runtime's BoxQpSettings defaults (docs/solver.md §5)
+  if (solver) {
+    r.RejectUnknownKeys(*solver, "solver", {"max_newton_iterations", "max_gradient_iterations", "tolerance", "accept_float_rounding"});
+  }
+  // Absent caps are derived from the problem by Generate() (docs/spec.md, [solver]): kDerivedCap.
+  const long default_newton = kDerivedCap, default_gradient = kDerivedCap;
   const double default_tolerance = spec.scalar == ScalarType::kDouble ? 1e-6 : 0.3;  // float: docs/solver.md §6
   const long newton = r.Integer(solver, "solver", "max_newton_iterations", &default_newton, "give a count, e.g. 80");
   const long gradient = r.Integer(solver, "solver", "max_gradient_iterations", &default_gradient, "give a count, e.g. 300");
-  if (newton < 0 || newton > kMaxSolverIterations) Fail(path, "[solver].max_newton_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, newton), "use e.g. 80");
-  if (gradient < 0 || gradient > kMaxSolverIterations) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 300");
+  const bool newton_given = solver && solver->get("max_newton_iterations"), gradient_given = solver && solver->get("max_gradient_iterations");
+  if (newton_given && (newton < 0 || newton > kMaxSolverIterations)) Fail(path, "[solver].max_newton_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, newton), "use e.g. 80, or leave it out (derived from the problem)");
+  if (gradient_given && (gradient < 0 || gradient > kMaxSolverIterations)) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 300, or leave it out (derived from the problem)");
   spec.max_newton_iterations = static_cast<int>(newton);
   spec.max_gradient_iterations = static_cast<int>(gradient);
+  if (solver && solver->get("accept_float_rounding")) {
+    const toml::node* node = solver->get("accept_float_rounding");
+    if (!node->is_boolean()) Fail(path, "[solver].accept_float_rounding", "expected true or false", "write accept_float_rounding = true");
+    spec.accept_float_rounding = *node->value<bool>();
+    if (spec.scalar != ScalarType::kFloat) Fail(path, "[solver].accept_float_rounding", "only for scalar = \"float\"", "remove it (a double controller has no float rounding)");
+  }
   spec.tolerance = r.Number(solver, "solver", "tolerance", &default_tolerance, "give a tolerance in input units, e.g. 1e-6");
   if (!(spec.tolerance > 0.0)) Fail(path, "[solver].tolerance", fmt::format("must be positive, got {}", spec.tolerance), "use e.g. 1e-6");
   return spec;

@@ -36,3 +36,25 @@ if(HOLDFAST_COMPILE_CHECKS)
     endforeach()
   endif()
 endif()
+
+# The size grid (grid_test.cpp): every grid/*.toml generated at build time with
+# holdfast_add_controller (so the in-project function is tested too), in one test executable.
+file(GLOB holdfast_grid_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/grid/*.toml)
+set(holdfast_grid_targets "")
+set(holdfast_grid_includes "")
+set(holdfast_grid_list "")
+foreach(spec ${holdfast_grid_specs})
+  get_filename_component(name ${spec} NAME_WE)
+  holdfast_add_controller(${name} SPEC ${spec})
+  list(APPEND holdfast_grid_targets holdfast::${name})
+  string(APPEND holdfast_grid_includes "#include \"${name}/${name}.hpp\"\n")
+  string(APPEND holdfast_grid_list " X(holdfast::generated::${name}::Descriptor)")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/grid_include/grid_controllers.hpp CONTENT
+"// Written by tests/generated/CMakeLists.txt from grid/*.toml. DO NOT EDIT.
+#pragma once
+${holdfast_grid_includes}
+#define HOLDFAST_GRID_CONTROLLERS(X)${holdfast_grid_list}
+" @ONLY)
+holdfast_add_test(holdfast_grid_tests SOURCES grid_test.cpp LIBS ${holdfast_grid_targets})
+target_include_directories(holdfast_grid_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/grid_include)

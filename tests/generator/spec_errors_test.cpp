@@ -432,5 +432,60 @@ TEST_CASE("Write: an --out that is a file, or an emitted path outside the folder
   fs::remove_all(parent);
 }
 
+TEST_CASE("Spec [solver]: left-out caps are derived from the problem (2 Nz, 3 sqrt(cond H), at least 80 / 300)") {
+  CHECK(DerivedNewtonCap(30) == 80);
+  CHECK(DerivedNewtonCap(160) == 320);
+  CHECK(DerivedNewtonCap(240) == 480);
+  CHECK(DerivedGradientCap(1.0) == 300);
+  CHECK(DerivedGradientCap(1.8e6) == 4025);  // ceil(3 · 1341.64)
+  const GeneratedController g = Generate(ParseSpecText(Replace(kValidSpec, "steps = 10", "steps = 30"), "derived.toml"));
+  CHECK(g.newton_cap_derived);
+  CHECK(g.gradient_cap_derived);
+  CHECK(g.spec.max_newton_iterations == 360);
+  CHECK(g.spec.max_gradient_iterations == DerivedGradientCap(g.qp.eigenvalue_max / g.qp.eigenvalue_min));
+  CHECK(g.worst_case_matvecs == 2.0 * 360 + g.spec.max_gradient_iterations + 10.0);
+  // Given caps are kept as they are.
+  const GeneratedController given = Generate(ParseSpecText(std::string(kValidSpec) + "[solver]\nmax_newton_iterations = 7\n", "given.toml"));
+  CHECK(!given.newton_cap_derived);
+  CHECK(given.spec.max_newton_iterations == 7);
+  CHECK(given.gradient_cap_derived);
+}
+
+TEST_CASE("Spec [solver]: a float controller whose conditioning defeats the float tolerance is refused, with the numbers and the remedies") {
+  // The BlueROV2 Heavy at N = 20, Ts = 0.1 s: cond(H) ≈ 1.8e6, u cond(H) |30 N · √8| ≈ 9 N ≫ 0.3 N.
+  const std::string rov = R"(
+[controller]
+name = "rov_float"
+scalar = "float"
+[model]
+name = "bluerov2_heavy"
+[horizon]
+sample_time = 0.1
+steps = 20
+[weights]
+state = { x = 1e4, y = 1e4, z = 1e4, phi = 3000.0, theta = 3000.0, psi = 3000.0 }
+input = 1e-3
+terminal = "dare"
+[inputs]
+lower = -30.0
+upper = 30.0
+[preview]
+channels = ["w5"]
+)";
+  const std::string m = GenerateError(rov);
+  CHECK(m.find("bad.toml: [controller].scalar = \"float\": cond(H) = 1.8e+06 makes float rounding alone worth about 9.") == 0);
+  CHECK(m.find("above the tolerance 0.3") != std::string::npos);
+  CHECK(m.find("Fix: use scalar = \"double\", a shorter horizon") != std::string::npos);
+  CHECK(m.find("[solver].accept_float_rounding = true") != std::string::npos);
+  // The override generates it, and says what the floor is.
+  const GeneratedController g = Generate(ParseSpecText(rov + "[solver]\naccept_float_rounding = true\n", "accepted.toml"));
+  CHECK(g.float_rounding_floor == doctest::Approx(9.1).epsilon(0.02));
+  // The thesis's float controller is below its tolerance (0.1 N): 0.09 N.
+  const GeneratedController koch = Generate(ParseSpecFile(HOLDFAST_SOURCE_DIR "/specs/koch2017_float.toml"));
+  CHECK(koch.float_rounding_floor < koch.spec.tolerance);
+  CHECK(GenerateError(std::string(kValidSpec) + "[solver]\naccept_float_rounding = true\n")
+            .find("[solver].accept_float_rounding: only for scalar = \"float\"") != std::string::npos);
+}
+
 }  // namespace
 }  // namespace holdfast::gen

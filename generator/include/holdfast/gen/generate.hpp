@@ -31,7 +31,24 @@ struct GeneratedController {
   CondensedQp qp;
   std::optional<OffsetFreeDesign> offset_free;  ///< when the spec has [offset_free]
   std::string digest;                        ///< SHA-256 of the inputs (spec bytes, model, version)
+  bool newton_cap_derived = false, gradient_cap_derived = false;  ///< caps derived from the problem (spec left them out)
+  double float_rounding_floor = 0.0;         ///< float: estimate of the bound the certificate cannot go below [input units]
+  /// Worst step at the caps, in Nz × Nz mat-vecs: 2 per active-set iteration (a column of H⁻¹
+  /// and the factor update), 1 per gradient iteration, plus the step's fixed work.
+  double worst_case_matvecs = 0.0;
 };
+
+/// The iteration caps Generate() derives when the spec leaves them out (docs/spec.md, [solver]):
+/// active-set 2·Nz (each iteration adds or drops one bound, at most Nz are active; at least
+/// 80), gradient 3·√cond(H) (the accelerated method's iterations per error decade grow as
+/// √cond; at least 300): the runtime's defaults for the 60-variable thesis controller.
+int DerivedNewtonCap(int num_variables);
+int DerivedGradientCap(double condition_number);
+
+/// The float rounding floor estimate of a float controller: u·cond(H)·‖Δ‖₂ with u = 2⁻²⁴ and Δ
+/// the half-range of one step's inputs: what rounding the gradient alone adds to the certified
+/// bound for a first move of that size (docs/solver.md §6).
+double FloatRoundingFloor(double condition_number, const Eigen::VectorXd& input_lower, const Eigen::VectorXd& input_upper);
 
 /// Runs the whole pipeline. Throws std::invalid_argument / std::runtime_error with a message
 /// that names the stage, the bad value and the fix.

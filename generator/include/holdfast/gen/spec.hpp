@@ -58,10 +58,16 @@ struct ControllerSpec {
   Eigen::VectorXd disturbance_noise;        ///< process noise variance on d (per estimated channel)
   Eigen::VectorXd measurement_noise;        ///< measurement noise variance on x (nx)
 
-  int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase
-  int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase
+  int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase; kDerivedCap: Generate() derives it
+  int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase; kDerivedCap: derived
   double tolerance = 0.0;            ///< solver termination: bound on |U − U*|₂ [input units]
+  /// float only: generate even when the float rounding floor estimate exceeds the tolerance
+  /// (steps near that floor then end at the caps or as kSolvedInaccurate; docs/spec.md).
+  bool accept_float_rounding = false;
 };
+
+/// A [solver] cap left out of the spec: Generate() derives it from the problem (docs/spec.md).
+inline constexpr int kDerivedCap = -1;
 
 /// Reads and validates the spec at `path`. Throws std::invalid_argument on any error.
 ControllerSpec ParseSpecFile(const std::string& path);
