@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -88,7 +89,25 @@ BenchFigures Bench(const RunResult& run, int repetitions) {
       if (info.status == runtime::SolveStatus::kMaxIterations) capped[k] = true;
     }
   }
-  std::vector<double> cold_medians, sequence_medians;
+  // The worst case: a tolerance no certificate reaches runs every solve to both caps (as the
+  // target images do), on the same samples in sequence.
+  typename D::Problem capped_problem = D::problem();
+  capped_problem.tolerance = std::numeric_limits<Scalar>::min();
+  capped_problem.hessian_norm = Scalar(0);
+  std::vector<std::vector<double>> at_caps(steps.size());
+  for (int r = 0; r < repetitions; ++r) {
+    D::Reset(*workspace);
+    for (size_t k = 0; k < steps.size(); ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      info = runtime::MpcStep(capped_problem, steps[k].x, steps[k].reference, steps[k].preview, *workspace, thrust);
+      const auto stop = std::chrono::steady_clock::now();
+      at_caps[k].push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    }
+  }
+  std::vector<double> cold_medians, sequence_medians, cap_medians;
+  for (const auto& t : at_caps) cap_medians.push_back(Median(t));
+  f.forced_caps_median_us = Median(cap_medians);
+  f.forced_caps_max_us = *std::max_element(cap_medians.begin(), cap_medians.end());
   for (size_t k = 0; k < steps.size(); ++k) {
     cold_medians.push_back(Median(cold[k]));
     sequence_medians.push_back(Median(sequence[k]));

@@ -88,27 +88,33 @@ void BenchCommand(const std::vector<RunResult>& runs, int repetitions, const std
   if (!f) throw std::runtime_error(fmt::format("--bench: cannot write {}. Fix: check --out", path));
   std::fprintf(f, "id,controller,variables,sample_time_s,steps,repetitions,matvec_us,cold_median_us,cold_max_us,"
                   "sequence_median_us,sequence_max_us,cold_median_mv,cold_max_mv,sequence_median_mv,sequence_max_mv,"
-                  "sequence_max_percent_of_sample,capped_steps,capped_max_us\n");
+                  "sequence_max_percent_of_sample,capped_steps,capped_max_us,forced_caps_median_us,forced_caps_max_us,"
+                  "forced_caps_max_mv,forced_caps_max_percent_of_sample\n");
   fmt::print("\nStep timing on the runs' own samples (median of {} timings per step; mv = one Nz x Nz double mat-vec, same run)\n",
              repetitions);
-  fmt::print("{:<40} {:>5} {:>6} | {:>9} {:>9} | {:>9} {:>9} | {:>8} {:>8} {:>8} {:>8} | {:>7} | {}\n", "run", "Nz", "steps",
-             "cold med", "cold max", "seq med", "seq max", "cold mv", "max mv", "seq mv", "max mv", "% Ts", "capped");
+  fmt::print("{:<40} {:>5} {:>6} | {:>9} {:>9} | {:>9} {:>9} | {:>8} {:>8} {:>8} {:>8} | {:>7} | {:>10} {:>8} {:>7} | {}\n", "run",
+             "Nz", "steps", "cold med", "cold max", "seq med", "seq max", "cold mv", "max mv", "seq mv", "max mv", "% Ts",
+             "at caps", "caps mv", "% Ts", "capped");
   for (const RunResult& run : runs) {
     if (!run.spec.Generated()) continue;
     const RegisteredController& c = FindController(run.spec.controller.name);
     const BenchFigures b = c.bench(run, repetitions);
     const double mv = b.matvec_us > 0.0 ? b.matvec_us : 1.0;
     const double percent = 100.0 * b.sequence_max_us * 1e-6 / c.sample_time;
-    fmt::print("{:<40} {:>5} {:>6} | {:>7.2f}µs {:>7.2f}µs | {:>7.2f}µs {:>7.2f}µs | {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} | {:>6.3f}% | {}{}\n",
+    const double caps_percent = 100.0 * b.forced_caps_max_us * 1e-6 / c.sample_time;
+    fmt::print("{:<40} {:>5} {:>6} | {:>7.2f}µs {:>7.2f}µs | {:>7.2f}µs {:>7.2f}µs | {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f} | {:>6.3f}% | "
+               "{:>8.1f}µs {:>8.0f} {:>6.2f}% | {}{}\n",
                run.spec.Id(), c.num_decision_variables, b.steps, b.cold_median_us, b.cold_max_us, b.sequence_median_us,
                b.sequence_max_us, b.cold_median_us / mv, b.cold_max_us / mv, b.sequence_median_us / mv, b.sequence_max_us / mv,
-               percent, b.capped_steps, b.capped_steps > 0 ? fmt::format(" (slowest {:.1f} µs)", b.capped_max_us) : "");
+               percent, b.forced_caps_max_us, b.forced_caps_max_us / mv, caps_percent, b.capped_steps,
+               b.capped_steps > 0 ? fmt::format(" (slowest {:.1f} µs)", b.capped_max_us) : "");
     std::fprintf(f, "%s\n",
-                 fmt::format("{},{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.4g}",
+                 fmt::format("{},{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}",
                              run.spec.Id(), c.name, c.num_decision_variables, c.sample_time, b.steps, b.repetitions,
                              b.matvec_us, b.cold_median_us, b.cold_max_us, b.sequence_median_us, b.sequence_max_us,
                              b.cold_median_us / mv, b.cold_max_us / mv, b.sequence_median_us / mv, b.sequence_max_us / mv,
-                             percent, b.capped_steps, b.capped_max_us)
+                             percent, b.capped_steps, b.capped_max_us, b.forced_caps_median_us, b.forced_caps_max_us,
+                             b.forced_caps_max_us / mv, caps_percent)
                      .c_str());
   }
   std::fclose(f);

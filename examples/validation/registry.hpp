@@ -21,6 +21,8 @@ struct BenchFigures {
   double sequence_median_us = 0.0, sequence_max_us = 0.0;  ///< in recorded order, with the warm start
   int capped_steps = 0;       ///< steps ending at an iteration cap (in sequence)
   double capped_max_us = 0.0; ///< the slowest of them [µs], 0 if none
+  /// Every solve forced to both caps (a tolerance no certificate reaches), in sequence: the worst case.
+  double forced_caps_median_us = 0.0, forced_caps_max_us = 0.0;
 };
 
 struct RegisteredController {
