@@ -641,3 +641,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::bluerov2_heavy
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::bluerov2_heavy::Problem&, const holdfast::generated::bluerov2_heavy::StateVector&,
+                                                              const holdfast::generated::bluerov2_heavy::StateVector&, const holdfast::generated::bluerov2_heavy::PreviewMatrix&,
+                                                              holdfast::generated::bluerov2_heavy::Workspace&, holdfast::generated::bluerov2_heavy::InputVector&) noexcept;

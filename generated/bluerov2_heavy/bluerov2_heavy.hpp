@@ -105,3 +105,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::bluerov2_heavy
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::bluerov2_heavy::Problem&, const holdfast::generated::bluerov2_heavy::StateVector&,
+                                                              const holdfast::generated::bluerov2_heavy::StateVector&, const holdfast::generated::bluerov2_heavy::PreviewMatrix&,
+                                                              holdfast::generated::bluerov2_heavy::Workspace&, holdfast::generated::bluerov2_heavy::InputVector&) noexcept;

@@ -850,3 +850,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::bluerov2_heavy_offset_free
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::bluerov2_heavy_offset_free::Problem&, const holdfast::generated::bluerov2_heavy_offset_free::StateVector&,
+                                                              const holdfast::generated::bluerov2_heavy_offset_free::StateVector&, const holdfast::generated::bluerov2_heavy_offset_free::PreviewMatrix&,
+                                                              holdfast::generated::bluerov2_heavy_offset_free::Workspace&, holdfast::generated::bluerov2_heavy_offset_free::InputVector&) noexcept;

@@ -109,3 +109,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::bluerov2_heavy_offset_free
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::bluerov2_heavy_offset_free::Problem&, const holdfast::generated::bluerov2_heavy_offset_free::StateVector&,
+                                                              const holdfast::generated::bluerov2_heavy_offset_free::StateVector&, const holdfast::generated::bluerov2_heavy_offset_free::PreviewMatrix&,
+                                                              holdfast::generated::bluerov2_heavy_offset_free::Workspace&, holdfast::generated::bluerov2_heavy_offset_free::InputVector&) noexcept;

@@ -541,3 +541,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::koch2017
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017::Problem&, const holdfast::generated::koch2017::StateVector&,
+                                                              const holdfast::generated::koch2017::StateVector&, const holdfast::generated::koch2017::PreviewMatrix&,
+                                                              holdfast::generated::koch2017::Workspace&, holdfast::generated::koch2017::InputVector&) noexcept;

@@ -105,3 +105,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::koch2017
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017::Problem&, const holdfast::generated::koch2017::StateVector&,
+                                                              const holdfast::generated::koch2017::StateVector&, const holdfast::generated::koch2017::PreviewMatrix&,
+                                                              holdfast::generated::koch2017::Workspace&, holdfast::generated::koch2017::InputVector&) noexcept;

@@ -541,3 +541,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::koch2017_float
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_float::Problem&, const holdfast::generated::koch2017_float::StateVector&,
+                                                              const holdfast::generated::koch2017_float::StateVector&, const holdfast::generated::koch2017_float::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_float::Workspace&, holdfast::generated::koch2017_float::InputVector&) noexcept;

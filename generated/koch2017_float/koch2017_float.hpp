@@ -105,3 +105,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::koch2017_float
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_float::Problem&, const holdfast::generated::koch2017_float::StateVector&,
+                                                              const holdfast::generated::koch2017_float::StateVector&, const holdfast::generated::koch2017_float::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_float::Workspace&, holdfast::generated::koch2017_float::InputVector&) noexcept;

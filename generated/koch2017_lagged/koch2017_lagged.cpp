@@ -561,3 +561,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::koch2017_lagged
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_lagged::Problem&, const holdfast::generated::koch2017_lagged::StateVector&,
+                                                              const holdfast::generated::koch2017_lagged::StateVector&, const holdfast::generated::koch2017_lagged::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_lagged::Workspace&, holdfast::generated::koch2017_lagged::InputVector&) noexcept;

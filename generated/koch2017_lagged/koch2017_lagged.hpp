@@ -105,3 +105,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::koch2017_lagged
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_lagged::Problem&, const holdfast::generated::koch2017_lagged::StateVector&,
+                                                              const holdfast::generated::koch2017_lagged::StateVector&, const holdfast::generated::koch2017_lagged::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_lagged::Workspace&, holdfast::generated::koch2017_lagged::InputVector&) noexcept;

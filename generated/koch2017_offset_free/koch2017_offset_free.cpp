@@ -730,3 +730,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::koch2017_offset_free
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_offset_free::Problem&, const holdfast::generated::koch2017_offset_free::StateVector&,
+                                                              const holdfast::generated::koch2017_offset_free::StateVector&, const holdfast::generated::koch2017_offset_free::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_offset_free::Workspace&, holdfast::generated::koch2017_offset_free::InputVector&) noexcept;

@@ -780,3 +780,7 @@ runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_refer
 void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }
 
 }  // namespace holdfast::generated::koch2017_offset_free_lagged
+
+template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_offset_free_lagged::Problem&, const holdfast::generated::koch2017_offset_free_lagged::StateVector&,
+                                                              const holdfast::generated::koch2017_offset_free_lagged::StateVector&, const holdfast::generated::koch2017_offset_free_lagged::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_offset_free_lagged::Workspace&, holdfast::generated::koch2017_offset_free_lagged::InputVector&) noexcept;

@@ -109,3 +109,9 @@ struct Descriptor {
 };
 
 }  // namespace holdfast::generated::koch2017_offset_free_lagged
+
+// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit
+// instantiation): code that calls it on a copy of problem() does not compile the solver again.
+extern template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const holdfast::generated::koch2017_offset_free_lagged::Problem&, const holdfast::generated::koch2017_offset_free_lagged::StateVector&,
+                                                              const holdfast::generated::koch2017_offset_free_lagged::StateVector&, const holdfast::generated::koch2017_offset_free_lagged::PreviewMatrix&,
+                                                              holdfast::generated::koch2017_offset_free_lagged::Workspace&, holdfast::generated::koch2017_offset_free_lagged::InputVector&) noexcept;

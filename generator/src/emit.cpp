@@ -136,7 +136,20 @@ class Emitter {
     out += "void Reset(Workspace& workspace) noexcept;\n\n";
     out += Descriptor();
     out += fmt::format("}}  // namespace {}\n", g_.spec.cpp_namespace);
+    out += "\n// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit\n"
+           "// instantiation): code that calls it on a copy of problem() does not compile the solver again.\n";
+    out += "extern " + StepInstantiation();
     return out;
+  }
+
+  /// The explicit instantiation of runtime::MpcStep for this controller's Problem (global scope).
+  std::string StepInstantiation() const {
+    const std::string& n = g_.spec.cpp_namespace;
+    return fmt::format(
+        "template holdfast::runtime::StepInfo holdfast::runtime::MpcStep(const {0}::Problem&, const {0}::StateVector&,\n"
+        "                                                              const {0}::StateVector&, const {0}::PreviewMatrix&,\n"
+        "                                                              {0}::Workspace&, {0}::InputVector&) noexcept;\n",
+        n);
   }
 
   /// The traits struct generic code takes as a template parameter (holdfast-validate, the
@@ -312,7 +325,8 @@ class Emitter {
            "                       Workspace& workspace, InputVector& thrust) noexcept {\n"
            "  return runtime::MpcStep(kProblem, x_measured, x_reference, preview, workspace, thrust);\n}\n\n";
     out += "void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }\n\n";
-    out += fmt::format("}}  // namespace {}\n", g_.spec.cpp_namespace);
+    out += fmt::format("}}  // namespace {}\n\n", g_.spec.cpp_namespace);
+    out += StepInstantiation();
     return out;
   }
 

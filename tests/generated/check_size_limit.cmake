@@ -6,6 +6,11 @@ file(READ ${SPEC} text)
 foreach(scalar double float)
   string(REPLACE "scalar = \"double\"" "scalar = \"${scalar}\"" variant "${text}")
   string(REPLACE "name = \"koch2017_n40\"" "name = \"koch2017_n40_${scalar}\"" variant "${variant}")
+  if(scalar STREQUAL "float")
+    # cond(H) = 6.3e5 at this size: the generator refuses the float controller (rounding floor
+    # 4.6 N > 0.3 N) unless told; what is checked here is that it compiles.
+    string(APPEND variant "\n[solver]\naccept_float_rounding = true\n")
+  endif()
   file(WRITE ${WORK_DIR}/koch2017_n40_${scalar}.toml "${variant}")
   execute_process(COMMAND ${GENERATOR} --spec ${WORK_DIR}/koch2017_n40_${scalar}.toml --out ${WORK_DIR}/out/koch2017_n40_${scalar}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
