@@ -6,7 +6,7 @@ endif()
 # generated controller, PILIM and open loop against the nonlinear plant of its vehicle, on
 # scenario files. The library is generic; holdfast_add_validation_tool (cmake/holdfastFunctions.cmake)
 # writes the controllers' registrations from their Descriptors and builds the tool.
-add_library(holdfast_validation STATIC campaign.cpp campaign_file.cpp campaign_report.cpp closed_loop.cpp closed_loop_plant.cpp report.cpp
+add_library(holdfast_validation STATIC campaign.cpp campaign_file.cpp campaign_report.cpp closed_loop.cpp closed_loop_plant_6.cpp closed_loop_plant_8.cpp report.cpp
             scenario.cpp scenario_file.cpp sensor.cpp)
 add_library(holdfast::validation ALIAS holdfast_validation)
 target_include_directories(holdfast_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

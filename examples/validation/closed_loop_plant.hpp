@@ -1,4 +1,5 @@
-// The plant side of a closed-loop run (vehicle_run.hpp), compiled once for 6 and 8 thrusters:
+// The plant side of a closed-loop run (vehicle_run.hpp), included by closed_loop_plant_6.cpp and
+// closed_loop_plant_8.cpp, which compile it for 6 and 8 thrusters (two files: two compile jobs):
 //   - plant: the controller's vehicle (its spec's [model]: koch2017, a registered vehicle or a
 //     vehicle file), or the scenario's [plant].vehicle, scaled by [plant].scale and the faults'
 //     parameter factors; with the scenario's thruster lag; RK4 at the plant step;
@@ -6,6 +7,7 @@
 //     an unrecorded pre-roll of the scenario's length first;
 //   - controllers: the generated one (made by its registration), PILIM (gains from the scenario
 //     or derived from the vehicle's inertia), or open loop (the initial thrust, held).
+#pragma once
 #include "vehicle_run.hpp"
 
 #include <algorithm>
@@ -29,20 +31,15 @@
 
 namespace holdfast::validation::detail {
 
-double ThreadCpuMicroseconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
 
 /// The figures of a finished run that need only its samples and final state (closed_loop.cpp).
 void FinishMetrics(RunResult& result, const State& final_state);
 
-namespace {
+namespace plant {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegree = kPi / 180.0;
-constexpr double kRadToDeg = 180.0 / kPi;
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegree = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
 
 template <int Nu>
 class HeldThrust final : public LoopController<Nu> {
@@ -123,7 +120,7 @@ class Pilim final : public LoopController<Nu> {
 /// the inner PI on the velocity has a double pole at −ω (K_νP = 2ωm, K_νI = ω²m), the outer P
 /// is ω/4, so the pose loop has a dominant real pole and a pair damped at ζ = 0.85: no
 /// overshoot; ω = 10 rad/s. The thrust limit is the smallest magnitude of the input bounds.
-PilimGains DerivedPilimGains(const Vector6& inertia, double thrust_limit) {
+inline PilimGains DerivedPilimGains(const Vector6& inertia, double thrust_limit) {
   constexpr double kInnerBandwidth = 10.0;  // ω [rad/s]
   PilimGains g;
   g.pose_p = Vector6::Constant(kInnerBandwidth / 4.0);
@@ -267,10 +264,6 @@ models::FossenParameters<Nu> Perturbed(models::FossenParameters<Nu> p, const Run
   return p;
 }
 
-}  // namespace
-
-namespace {
-
 /// Runs `spec` on the plant `model` with the problem data of controller `c`.
 template <int Nu, typename Model>
 RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleController<Nu>& c) {
@@ -335,10 +328,11 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
   return result;
 }
 
-}  // namespace
+}  // namespace plant
 
 template <int Nu>
 RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
+  using namespace plant;
   const gen::ControllerSpec controller_spec = gen::ParseSpecFile(c.spec_path);
   std::string vehicle_file = spec.scenario.plant_vehicle;
   std::string model_name = controller_spec.model_name;
@@ -379,8 +373,5 @@ RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
   }
   return std::move(*result);
 }
-
-template RunResult RunVehicle<6>(const RunSpec&, const VehicleController<6>&);
-template RunResult RunVehicle<8>(const RunSpec&, const VehicleController<8>&);
 
 }  // namespace holdfast::validation::detail
