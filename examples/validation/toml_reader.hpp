@@ -31,8 +31,10 @@ class Reader {
   void RejectUnknown(const toml::table& table, const std::string& where, std::initializer_list<std::string_view> allowed) const {
     for (const auto& [key, node] : table) {
       if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
-      Fail(where.empty() ? fmt::format("[{}]", key.str()) : fmt::format("{}.{}", where, key.str()),
-           fmt::format("unknown {} (line {})", where.empty() ? "table" : "key", node.source().begin.line),
+      const bool table_node = node.is_table() || node.is_array_of_tables();
+      const std::string name = table_node && where.empty() ? fmt::format("[{}]", key.str()) : std::string(key.str());
+      Fail(where.empty() ? name : fmt::format("{}.{}", where, name),
+           fmt::format("unknown {} (line {})", table_node ? "table" : "key", node.source().begin.line),
            fmt::format("remove it or use one of: {}", fmt::join(allowed, ", ")));
     }
   }
