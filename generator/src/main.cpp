@@ -46,6 +46,17 @@ int Run(int argc, char** argv) {
                s.max_newton_iterations, controller.newton_cap_derived ? " (derived: 2 Nz)" : "", s.max_gradient_iterations,
                controller.gradient_cap_derived ? " (derived: 3 sqrt(cond H))" : "", controller.worst_case_matvecs, nz, nz,
                controller.worst_case_matvecs * 2.0 * nz * nz);
+    // The worst step on a Cortex-M7 at 480 MHz, from the instruction counts of docs/your-vehicle.md
+    // (3.3 instructions per multiply-add of a mat-vec at the caps, 0.6-1.0 cycles each, docs/targets.md).
+    const double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;
+    const double fast_s = 0.6 * instructions / 480e6, slow_s = 1.0 * instructions / 480e6;
+    fmt::print("holdfast-generate: worst step at the caps on a 480 MHz Cortex-M7: roughly {:.3g}-{:.3g} ms, {:.2g}-{:.2g} % of Ts\n",
+               fast_s * 1e3, slow_s * 1e3, 100.0 * fast_s / s.sample_time, 100.0 * slow_s / s.sample_time);
+    if (slow_s > s.sample_time) {
+      fmt::print("holdfast-generate: warning: at its caps a step may take longer than the sample time on such a target; measure "
+                 "it (targets.py count, docs/your-vehicle.md §5) and lower [solver].max_gradient_iterations / "
+                 "max_newton_iterations (a capped step still returns its best feasible iterate) or the horizon\n");
+    }
     if (spec.scalar == holdfast::gen::ScalarType::kFloat) {
       fmt::print("holdfast-generate: float rounding floor about {:.3g} input units (tolerance {:.3g}){}\n",
                  controller.float_rounding_floor, s.tolerance,
