@@ -1,7 +1,8 @@
 // The target image for any generated controller (targets.py count, docs/your-vehicle.md): steps
 // it on the samples of one of its own closed-loop runs (holdfast-validate --target-vectors), in
-// order with its warm start, then again with a tolerance no certificate reaches (every solve to
-// both iteration caps: the worst case), and prints every step for the instruction counts.
+// order with its warm start, then every tenth of them again with a tolerance no certificate
+// reaches (every solve to both iteration caps: the worst case), and prints every step for the
+// instruction counts.
 //
 // Built with -DHOLDFAST_CONTROLLER=<name> -DHOLDFAST_DESCRIPTOR=<namespace>::Descriptor against the
 // installed runtime and the controller's generated folder. No heap, no exceptions, no stdio.
@@ -21,6 +22,10 @@
 #include "holdfast_scenario_vectors.hpp"
 #include "line.hpp"
 #include "platform.h"
+
+#ifndef HOLDFAST_CAP_STRIDE
+#define HOLDFAST_CAP_STRIDE 10
+#endif
 
 namespace {
 
@@ -110,12 +115,14 @@ int main() {
     }
   }
 
-  // 2. The worst case: a tolerance no certificate reaches runs every solve to both caps.
+  // 2. The worst case: a tolerance no certificate reaches runs every solve to both caps, on every
+  //    HOLDFAST_CAP_STRIDE-th step (each one costs the whole cap budget: hundreds of millions of
+  //    instructions under QEMU for a large controller).
   D::Problem capped = D::problem();
   capped.tolerance = std::numeric_limits<Scalar>::min();
   capped.hessian_norm = Scalar(0);
   D::Reset(workspace);
-  for (int k = 0; k < sv::kNumSteps; ++k) {
+  for (int k = 0; k < sv::kNumSteps; k += HOLDFAST_CAP_STRIDE) {
     const auto info = MeasuredStep(capped, Load(k), thrust);
     Report(k, "cap", info, thrust);
     CheckFeasible(k, thrust);

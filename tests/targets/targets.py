@@ -270,6 +270,28 @@ def footprint(t, image):
             "problem_data": problem_data}
 
 
+def plugin_argument(t, image, plugin, counts_file):
+    """QEMU's -plugin argument: the instruction-count plugin between the image's two markers
+    (None on the host)."""
+    if not t.qemu:
+        return None
+    begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
+    end = symbol_address(t.tool("nm"), image, "hf_marker_end")
+    return f"{plugin},begin={begin},end={end},out={counts_file}"
+
+
+def image_command(t, image, plugin):
+    """The command line that runs an image on its target: QEMU (system or user mode, with the
+    instruction-count plugin `plugin`) or the host."""
+    if t.kind == "qemu-system":
+        return [t.qemu, "-M", t.board, "-display", "none", "-monitor", "none", "-serial", "none",
+                "-chardev", "stdio,id=semihosting", "-semihosting-config", "enable=on,target=native,chardev=semihosting",
+                "-plugin", plugin, "-kernel", image]
+    if t.kind == "qemu-user":
+        return [t.qemu, "-plugin", plugin, image]
+    return [image]
+
+
 def first_line(cmd):
     try:
         return subprocess.run(cmd, capture_output=True, text=True).stdout.splitlines()[0].strip()
@@ -284,19 +306,8 @@ def cmd_run(a):
     stem = os.path.join(a.results, f"{a.target}_{a.controller}")
     counts_file = stem + ".icount"
     remove_results(a.results, *(f"{a.target}_{a.controller}{ext}" for ext in (".json", ".txt", ".icount")))
-    plugin = None
-    if t.qemu:
-        begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
-        end = symbol_address(t.tool("nm"), image, "hf_marker_end")
-        plugin = f"{a.plugin},begin={begin},end={end},out={counts_file}"
-    if t.kind == "qemu-system":
-        cmd = [t.qemu, "-M", t.board, "-display", "none", "-monitor", "none", "-serial", "none",
-               "-chardev", "stdio,id=semihosting", "-semihosting-config", "enable=on,target=native,chardev=semihosting",
-               "-plugin", plugin, "-kernel", image]
-    elif t.kind == "qemu-user":
-        cmd = [t.qemu, "-plugin", plugin, image]
-    else:
-        cmd = [image]
+    plugin = plugin_argument(t, image, a.plugin, counts_file)
+    cmd = image_command(t, image, plugin)
     log("+ " + " ".join(cmd))
     try:
         p = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=a.timeout)
@@ -740,17 +751,7 @@ def cmd_count(a):
     counts_file = os.path.join(a.work, f"{a.target}_{name}.icount")
     if os.path.exists(counts_file):
         os.remove(counts_file)
-    cmd = [image]
-    if t.qemu:
-        begin = symbol_address(t.tool("nm"), image, "hf_marker_begin")
-        end = symbol_address(t.tool("nm"), image, "hf_marker_end")
-        spec = f"{plugin},begin={begin},end={end},out={counts_file}"
-        if t.kind == "qemu-system":
-            cmd = [t.qemu, "-M", t.board, "-display", "none", "-monitor", "none", "-serial", "none",
-                   "-chardev", "stdio,id=semihosting", "-semihosting-config",
-                   "enable=on,target=native,chardev=semihosting", "-plugin", spec, "-kernel", image]
-        else:
-            cmd = [t.qemu, "-plugin", spec, image]
+    cmd = image_command(t, image, plugin_argument(t, image, plugin, counts_file))
     p = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=a.timeout)
     with open(os.path.join(a.work, f"{a.target}_{name}.txt"), "w") as f:
         f.write(p.stdout)
