@@ -50,7 +50,7 @@ int Run(int argc, char** argv) {
     // (3.3 instructions per multiply-add of a mat-vec at the caps, 0.6-1.0 cycles each, docs/targets.md).
     const double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;
     const double fast_s = 0.6 * instructions / 480e6, slow_s = 1.0 * instructions / 480e6;
-    fmt::print("holdfast-generate: worst step at the caps on a 480 MHz Cortex-M7: roughly {:.3g}-{:.3g} ms, {:.2g}-{:.2g} % of Ts\n",
+    fmt::print("holdfast-generate: worst step at the caps on a 480 MHz Cortex-M7: roughly {:.3g}-{:.3g} ms, {:.3g}-{:.3g} % of Ts\n",
                fast_s * 1e3, slow_s * 1e3, 100.0 * fast_s / s.sample_time, 100.0 * slow_s / s.sample_time);
     if (slow_s > s.sample_time) {
       fmt::print("holdfast-generate: warning: at its caps a step may take longer than the sample time on such a target; measure "

@@ -786,7 +786,7 @@ def cmd_count(a):
         if t.clock_mhz:
             lo, hi = (worst * c / (t.clock_mhz * 1e6) for c in t.cpi)
             line += (f"; at {t.clock_mhz} MHz and {t.cpi[0]}-{t.cpi[1]} cycles per instruction the max takes "
-                     f"{lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / a.sample_time:.2g}-{100 * hi / a.sample_time:.2g} % "
+                     f"{lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / a.sample_time:.3g}-{100 * hi / a.sample_time:.3g} % "
                      f"of the {a.sample_time} s sample time")
             result[group]["max_percent_of_sample"] = [100 * lo / a.sample_time, 100 * hi / a.sample_time]
         log(line)
