@@ -18,13 +18,20 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// A scratch folder with a two-channel CSV series (w1, w5) for the pieces below.
-std::filesystem::path ScratchWithSeries() {
-  const auto dir = std::filesystem::temp_directory_path() / ("holdfast_scenario_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "w.csv") << "time,w5,w1\n0.0,0.0,1.0\n2.0,4.0,3.0\n4.0,-2.0,3.0\n";
-  return dir;
-}
+/// A scratch folder with a two-channel CSV series (w1, w5) for the pieces below, removed with it.
+struct ScratchWithSeries {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("holdfast_scenario_test_" + std::to_string(::getpid()));
+  ScratchWithSeries() {
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "w.csv") << "time,w5,w1\n0.0,0.0,1.0\n2.0,4.0,3.0\n4.0,-2.0,3.0\n";
+  }
+  ~ScratchWithSeries() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
+  ScratchWithSeries(const ScratchWithSeries&) = delete;
+  ScratchWithSeries& operator=(const ScratchWithSeries&) = delete;
+};
 
 const char* kPieces = R"(
 name = "pieces"
@@ -74,7 +81,8 @@ std::string Replace(std::string text, const std::string& from, const std::string
 }  // namespace
 
 TEST_CASE("Scenario: the wrench is the sum of its pieces, each as documented") {
-  const auto dir = ScratchWithSeries();
+  const ScratchWithSeries scratch;
+  const std::filesystem::path& dir = scratch.dir;
   const Scenario s = ParseScenarioText(kPieces, (dir / "pieces.toml").string());
   REQUIRE(s.disturbance.size() == 5);
   // t = 0.25: constant 1.5 on w2, the sine not started, the step and ramp off, the CSV between
@@ -102,7 +110,8 @@ TEST_CASE("Scenario: the wrench is the sum of its pieces, each as documented") {
 }
 
 TEST_CASE("Scenario file: errors name the file, the field, the value and the fix") {
-  const auto dir = ScratchWithSeries();
+  const ScratchWithSeries scratch;
+  const std::filesystem::path& dir = scratch.dir;
   CHECK(ParseError(kPieces, dir).empty());
   CHECK(ParseError(Replace(kPieces, "name = \"pieces\"", "name = \"pieces\"\nduraton = 3.0"), dir).find("bad.toml: duraton: unknown key (line 3)") != std::string::npos);
   CHECK(ParseError(Replace(kPieces, "[\"w2\"]", "[\"w7\"]"), dir)
