@@ -1,6 +1,7 @@
 // Compiled with -fno-exceptions -fno-rtti -Werror (tests/runtime/CMakeLists.txt); never run.
 // Instantiates the whole solver for both scalars, an odd size and the largest size, as firmware would.
 #include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/estimator.hpp"
 #include "holdfast/runtime/status.hpp"
 
 namespace holdfast::runtime {
@@ -49,5 +50,23 @@ template SolveInfo InstantiateSolver<double, 240>(const double*, const double*,
                                                   const Eigen::Matrix<double, 240, 1>&,
                                                   BoxQpWorkspace<double, 240>&,
                                                   Eigen::Matrix<double, 240, 1>&) noexcept;
+
+// The multi-rate estimator (estimator.hpp) for both scalars: 12 states and 18 (offset-free,
+// six disturbance states), 8 inputs, 1 s of delay at 0.2 s.
+template <typename Scalar, int Nx>
+EstimatorInfo InstantiateEstimator(const EstimatorModel<Scalar, Nx, 8, 6>& model, const Reading<Scalar>* readings, int count,
+                                   const Eigen::Matrix<Scalar, 8, 1>& input, const Eigen::Matrix<Scalar, 6, 1>& preview,
+                                   EstimatorWorkspace<Scalar, Nx, 8, 6, 5>& workspace) noexcept {
+  const EstimatorInfo update = EstimatorUpdate(model, readings, count, workspace);
+  const EstimatorInfo predict = EstimatorPredict(model, input, preview, workspace);
+  return update.fused > 0 ? update : predict;
+}
+
+template EstimatorInfo InstantiateEstimator<double, 12>(const EstimatorModel<double, 12, 8, 6>&, const Reading<double>*, int,
+                                                        const Eigen::Matrix<double, 8, 1>&, const Eigen::Matrix<double, 6, 1>&,
+                                                        EstimatorWorkspace<double, 12, 8, 6, 5>&) noexcept;
+template EstimatorInfo InstantiateEstimator<float, 18>(const EstimatorModel<float, 18, 8, 6>&, const Reading<float>*, int,
+                                                       const Eigen::Matrix<float, 8, 1>&, const Eigen::Matrix<float, 6, 1>&,
+                                                       EstimatorWorkspace<float, 18, 8, 6, 5>&) noexcept;
 
 }  // namespace holdfast::runtime

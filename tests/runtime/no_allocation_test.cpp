@@ -13,6 +13,7 @@
 
 #include "../../bench/qp_instances.hpp"
 #include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/estimator.hpp"
 #include "random_box_qp.hpp"
 
 namespace {
@@ -137,6 +138,37 @@ void CheckNoAllocation(const qp_data::QpInstance& qp, const qp_data::QpOffline& 
   CHECK(shifted.status != SolveStatus::kInvalidInput);
   CHECK(from_minimiser.status != SolveStatus::kInvalidInput);
   CHECK(from_minimiser_shifted.status != SolveStatus::kInvalidInput);
+}
+
+template <typename Scalar, int Nx>
+void CheckEstimatorNoAllocation() {
+  using Model = EstimatorModel<Scalar, Nx, 8, 6>;
+  using Workspace = EstimatorWorkspace<Scalar, Nx, 8, 6, 5>;
+  const auto model = std::make_unique<Model>();
+  model->a = Eigen::Matrix<Scalar, Nx, Nx>::Identity() * Scalar(0.99);
+  model->b.setConstant(Scalar(0.01));
+  model->w.setConstant(Scalar(0.002));
+  model->e.setZero();
+  model->process_noise = Eigen::Matrix<Scalar, Nx, Nx>::Identity() * Scalar(1e-4);
+  model->initial_variance.setConstant(Scalar(0.01));
+  const auto workspace = std::make_unique<Workspace>();
+  EstimatorReset(*model, Workspace::Vector::Zero(), *workspace);
+  const Eigen::Matrix<Scalar, 8, 1> input = Eigen::Matrix<Scalar, 8, 1>::Constant(Scalar(1));
+  const Eigen::Matrix<Scalar, 6, 1> preview = Eigen::Matrix<Scalar, 6, 1>::Constant(Scalar(2));
+  Reading<Scalar> readings[3] = {{0, Scalar(0.1), Scalar(1e-4), 0}, {4, Scalar(0.01), Scalar(1e-4), 0}, {1, Scalar(0.2), Scalar(1e-2), 3}};
+  const long before = g_allocations.load();
+  int fused = 0;
+  for (int k = 0; k < 20; ++k) {
+    fused += EstimatorUpdate(*model, readings, 3, *workspace).fused;  // from k = 3 on, one reading 3 samples late (a replay)
+    static_cast<void>(EstimatorPredict(*model, input, preview, *workspace));
+  }
+  CHECK(g_allocations.load() == before);
+  CHECK(fused == 20 * 2 + 17);
+}
+
+TEST_CASE("Estimator: no heap allocation in its update (with replays) and prediction, double and float") {
+  CheckEstimatorNoAllocation<double, 12>();
+  CheckEstimatorNoAllocation<float, 18>();
 }
 
 TEST_CASE("SolveBoxQp, SolveBoxQpFromMinimiser: no heap allocation in any phase, double and float") {
