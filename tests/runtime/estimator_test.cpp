@@ -56,18 +56,21 @@ TestSystem MakeSystem(unsigned seed) {
   return s;
 }
 
+/// The model's arrays (row-major, as the generator emits them) and the model pointing at them.
 template <typename Scalar>
-EstimatorModel<Scalar, kNx, kNu, kNw> ToModel(const TestSystem& s, Scalar gate = Scalar(0)) {
-  EstimatorModel<Scalar, kNx, kNu, kNw> m;
-  m.a = s.a.cast<Scalar>();
-  m.b = s.b.cast<Scalar>();
-  m.w = s.w.cast<Scalar>();
-  m.e = s.e.cast<Scalar>();
-  m.process_noise = s.q.cast<Scalar>();
-  m.initial_variance = s.p0.cast<Scalar>();
-  m.gate_sigmas = gate;
-  return m;
-}
+struct ModelData {
+  using RowMajor = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor a, b, w, q;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> e, p0;
+  EstimatorModel<Scalar, kNx, kNu, kNw> model;
+  ModelData(const TestSystem& s, Scalar gate = Scalar(0))
+      : a(s.a.cast<Scalar>()), b(s.b.cast<Scalar>()), w(s.w.cast<Scalar>()), q(s.q.cast<Scalar>()), e(s.e.cast<Scalar>()),
+        p0(s.p0.cast<Scalar>()) {
+    model = {a.data(), b.data(), w.data(), e.data(), q.data(), p0.data(), gate};
+  }
+  ModelData(const ModelData&) = delete;
+  ModelData& operator=(const ModelData&) = delete;
+};
 
 struct TimedReading {
   int taken;     // sample at which it was taken
@@ -154,7 +157,8 @@ void CheckAgainstReference(double tolerance) {
   constexpr int kSamples = 60;
   std::vector<LVector> inputs, previews;
   const std::vector<TimedReading> readings = MakeReadings(s, kSamples, inputs, previews, 12);
-  const auto model = ToModel<Scalar>(s);
+  const ModelData<Scalar> data(s);
+  const auto& model = data.model;
   EstimatorWorkspace<Scalar, kNx, kNu, kNw, kMaxDelay> ws;
   EstimatorReset(model, Eigen::Matrix<Scalar, kNx, 1>::Zero(), ws);
   int replayed = 0, fused = 0;
@@ -205,7 +209,8 @@ TEST_CASE("Estimator: sequential updates with rewind and replay equal the on-tim
 
 TEST_CASE("Estimator: readings that break the contract are counted and change nothing") {
   const TestSystem s = MakeSystem(3);
-  const auto model = ToModel<double>(s);
+  const ModelData<double> data(s);
+  const auto& model = data.model;
   using Ws = EstimatorWorkspace<double, kNx, kNu, kNw, kMaxDelay, 4>;
   Ws clean, dirty;
   EstimatorReset(model, Eigen::Matrix<double, kNx, 1>::Zero(), clean);
@@ -247,11 +252,20 @@ TEST_CASE("Estimator: readings that break the contract are counted and change no
   CHECK(EstimatorPredict(model, Eigen::Vector3d(nan, 0.0, 1e300), w, nan_input).status == SolveStatus::kInvalidInput);
   CHECK(nan_input.estimate == zero_input.estimate);
   CHECK(nan_input.covariance.allFinite());
+  // A model with a missing array is refused by every call, which then changes nothing.
+  auto incomplete = model;
+  incomplete.process_noise = nullptr;
+  Ws untouched = dirty;
+  CHECK(EstimatorUpdate(incomplete, &good, 1, untouched).status == SolveStatus::kInvalidInput);
+  CHECK(EstimatorPredict(incomplete, u, w, untouched).status == SolveStatus::kInvalidInput);
+  CHECK(untouched.estimate == dirty.estimate);
+  CHECK(untouched.head == dirty.head);
 }
 
 TEST_CASE("Estimator: the innovation gate drops an outlier and keeps a reading within it") {
   const TestSystem s = MakeSystem(5);
-  const auto model = ToModel<double>(s, 5.0);
+  const ModelData<double> data(s, 5.0);
+  const auto& model = data.model;
   EstimatorWorkspace<double, kNx, kNu, kNw, kMaxDelay> ws;
   EstimatorReset(model, Eigen::Matrix<double, kNx, 1>::Zero(), ws);
   // P(2,2) = 0.01 (σ 0.1 m) and r = 1e-4: s = 0.0101, 5σ gate = 0.502 m.

@@ -8,6 +8,7 @@
 #include <memory>
 #include <new>
 #include <random>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -144,23 +145,23 @@ template <typename Scalar, int Nx>
 void CheckEstimatorNoAllocation() {
   using Model = EstimatorModel<Scalar, Nx, 8, 6>;
   using Workspace = EstimatorWorkspace<Scalar, Nx, 8, 6, 5>;
-  const auto model = std::make_unique<Model>();
-  model->a = Eigen::Matrix<Scalar, Nx, Nx>::Identity() * Scalar(0.99);
-  model->b.setConstant(Scalar(0.01));
-  model->w.setConstant(Scalar(0.002));
-  model->e.setZero();
-  model->process_noise = Eigen::Matrix<Scalar, Nx, Nx>::Identity() * Scalar(1e-4);
-  model->initial_variance.setConstant(Scalar(0.01));
+  std::vector<Scalar> a(Nx * Nx, Scalar(0)), b(Nx * 8, Scalar(0.01)), w(Nx * 6, Scalar(0.002)), e(Nx, Scalar(0)), q(Nx * Nx, Scalar(0)),
+      p0(Nx, Scalar(0.01));
+  for (int i = 0; i < Nx; ++i) {
+    a[static_cast<size_t>(i * Nx + i)] = Scalar(0.99);
+    q[static_cast<size_t>(i * Nx + i)] = Scalar(1e-4);
+  }
+  const Model model{a.data(), b.data(), w.data(), e.data(), q.data(), p0.data(), Scalar(0)};
   const auto workspace = std::make_unique<Workspace>();
-  EstimatorReset(*model, Workspace::Vector::Zero(), *workspace);
+  EstimatorReset(model, Workspace::Vector::Zero(), *workspace);
   const Eigen::Matrix<Scalar, 8, 1> input = Eigen::Matrix<Scalar, 8, 1>::Constant(Scalar(1));
   const Eigen::Matrix<Scalar, 6, 1> preview = Eigen::Matrix<Scalar, 6, 1>::Constant(Scalar(2));
   Reading<Scalar> readings[3] = {{0, Scalar(0.1), Scalar(1e-4), 0}, {4, Scalar(0.01), Scalar(1e-4), 0}, {1, Scalar(0.2), Scalar(1e-2), 3}};
   const long before = g_allocations.load();
   int fused = 0;
   for (int k = 0; k < 20; ++k) {
-    fused += EstimatorUpdate(*model, readings, 3, *workspace).fused;  // from k = 3 on, one reading 3 samples late (a replay)
-    static_cast<void>(EstimatorPredict(*model, input, preview, *workspace));
+    fused += EstimatorUpdate(model, readings, 3, *workspace).fused;  // from k = 3 on, one reading 3 samples late (a replay)
+    static_cast<void>(EstimatorPredict(model, input, preview, *workspace));
   }
   CHECK(g_allocations.load() == before);
   CHECK(fused == 20 * 2 + 17);

@@ -26,6 +26,8 @@
 ///   the samples seen since the last reset, its sample has room (MaxReadingsPerSample) and, with
 ///   a gate g > 0, its innovation is within g standard deviations. Every other reading is
 ///   counted in EstimatorInfo by reason, and changes nothing.
+/// - A model with a missing array makes every call return kInvalidInput and change nothing
+///   (EstimatorReset() then starts from P = I).
 /// - A non-finite or too large input to EstimatorPredict() is replaced by zero (status
 ///   kInvalidInput); the estimate and covariance stay finite and the covariance symmetric with
 ///   a positive diagonal. Should the covariance ever lose that (it cannot with valid model
@@ -52,17 +54,29 @@ struct Reading {
   int age{0};           ///< samples since the reading was taken (0: at this sample)
 };
 
-/// The filter's model, emitted by the generator (or written by a user of another controller).
+/// The filter's model, emitted by the generator (or written by a user of another controller):
+/// pointers to row-major arrays, as in MpcProblem, so that a generated model is a constexpr
+/// object in flash. A model with a null pointer (w may be null when Nw = 0) is rejected.
 template <typename Scalar, int Nx, int Nu, int Nw>
 struct EstimatorModel {
-  Eigen::Matrix<Scalar, Nx, Nx> a;
-  Eigen::Matrix<Scalar, Nx, Nu> b;
-  Eigen::Matrix<Scalar, Nx, Nw> w;
-  Eigen::Matrix<Scalar, Nx, 1> e;
-  Eigen::Matrix<Scalar, Nx, Nx> process_noise;       ///< Q, symmetric positive semidefinite
-  Eigen::Matrix<Scalar, Nx, 1> initial_variance;     ///< diagonal of P after a reset
-  Scalar gate_sigmas{0};                             ///< innovation gate in σ; 0: no gate
+  const Scalar* a = nullptr;                 ///< A, Nx × Nx
+  const Scalar* b = nullptr;                 ///< B, Nx × Nu (input: deviation from the trim)
+  const Scalar* w = nullptr;                 ///< W, Nx × Nw (the disturbance applied, e.g. the preview's first column)
+  const Scalar* e = nullptr;                 ///< e, Nx (affine term of the linearisation)
+  const Scalar* process_noise = nullptr;     ///< Q, Nx × Nx, symmetric positive semidefinite
+  const Scalar* initial_variance = nullptr;  ///< diagonal of P after a reset, Nx, positive
+  Scalar gate_sigmas{0};                     ///< innovation gate in σ; 0: no gate
   static constexpr int kStates = Nx, kInputs = Nu, kPreviews = Nw;
+
+  using SquareMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nx, Nx == 1 ? Eigen::ColMajor : Eigen::RowMajor>>;
+  using InputMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nu, Nu == 1 ? Eigen::ColMajor : Eigen::RowMajor>>;
+  using PreviewMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nw, Nw == 1 ? Eigen::ColMajor : Eigen::RowMajor>>;
+  using VectorMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, 1>>;
+
+  [[nodiscard]] constexpr bool Complete() const noexcept {
+    return a != nullptr && (Nu == 0 || b != nullptr) && (Nw == 0 || w != nullptr) && e != nullptr && process_noise != nullptr &&
+           initial_variance != nullptr;
+  }
 };
 
 /// What one EstimatorUpdate() or EstimatorPredict() did.
@@ -170,13 +184,14 @@ void FuseSlot(const Model& model, Slot& slot, Vector& x, Matrix& p, EstimatorInf
 /// The prior of the next sample from the posterior (x, P) and the inputs applied in between.
 template <typename Model, typename Vector, typename Matrix, typename Input, typename Preview, typename Slot>
 void TimeUpdate(const Model& model, const Vector& x, const Matrix& p, const Input& u, const Preview& w, Slot& next) noexcept {
-  next.prior_mean.noalias() = model.a * x;
-  if constexpr (Model::kInputs > 0) next.prior_mean.noalias() += model.b * u;
-  if constexpr (Model::kPreviews > 0) next.prior_mean.noalias() += model.w * w;
-  next.prior_mean += model.e;
-  const Matrix ap = model.a * p;
-  next.prior_covariance.noalias() = ap * model.a.transpose();
-  next.prior_covariance += model.process_noise;
+  const typename Model::SquareMap a(model.a);
+  next.prior_mean.noalias() = a * x;
+  if constexpr (Model::kInputs > 0) next.prior_mean.noalias() += typename Model::InputMap(model.b) * u;
+  if constexpr (Model::kPreviews > 0) next.prior_mean.noalias() += typename Model::PreviewMap(model.w) * w;
+  next.prior_mean += typename Model::VectorMap(model.e);
+  const Matrix ap = a * p;
+  next.prior_covariance.noalias() = ap * a.transpose();
+  next.prior_covariance += typename Model::SquareMap(model.process_noise);
 }
 
 /// Keeps (x, P) usable: on a covariance that is not finite with a positive diagonal (impossible
@@ -187,7 +202,7 @@ void Guard(const Model& model, const Vector& last_good, Vector& x, Matrix& p, Es
   for (int i = 0; i < x.size(); ++i) ok &= std::isfinite(x(i));
   if (ok) return;
   x = last_good;
-  p = model.initial_variance.asDiagonal();
+  p = typename Model::VectorMap(model.initial_variance).asDiagonal();
   info.restarted = true;
   info.status = SolveStatus::kInvalidInput;
 }
@@ -211,7 +226,11 @@ void EstimatorReset(const EstimatorModel<Scalar, Nx, Nu, Nw>& model,
   }
   auto& current = ws.slots[0];
   for (int i = 0; i < Nx; ++i) current.prior_mean(i) = detail::EstimatorFinite(initial_mean(i)) ? initial_mean(i) : Scalar(0);
-  current.prior_covariance = model.initial_variance.asDiagonal();
+  if (model.Complete()) {
+    current.prior_covariance = typename EstimatorModel<Scalar, Nx, Nu, Nw>::VectorMap(model.initial_variance).asDiagonal();
+  } else {
+    current.prior_covariance.setIdentity();
+  }
   ws.estimate = current.prior_mean;
   ws.covariance = current.prior_covariance;
 }
@@ -225,6 +244,11 @@ EstimatorInfo EstimatorUpdate(const EstimatorModel<Scalar, Nx, Nu, Nw>& model,
   using Workspace = EstimatorWorkspace<Scalar, Nx, Nu, Nw, MaxDelay, MaxReadings>;
   constexpr int kSlots = Workspace::kSlots;
   EstimatorInfo info;
+  if (!model.Complete()) {
+    info.status = SolveStatus::kInvalidInput;
+    info.rejected_invalid = count > 0 ? count : 0;
+    return info;
+  }
   int oldest = -1;  // the largest age of a reading accepted in this call
   for (int m = 0; readings != nullptr && m < count; ++m) {
     const Reading<Scalar>& r = readings[m];
@@ -275,6 +299,10 @@ EstimatorInfo EstimatorPredict(const EstimatorModel<Scalar, Nx, Nu, Nw>& model, 
                                EstimatorWorkspace<Scalar, Nx, Nu, Nw, MaxDelay, MaxReadings>& ws) noexcept {
   using Workspace = EstimatorWorkspace<Scalar, Nx, Nu, Nw, MaxDelay, MaxReadings>;
   EstimatorInfo info;
+  if (!model.Complete()) {
+    info.status = SolveStatus::kInvalidInput;
+    return info;
+  }
   auto& current = ws.slots[ws.head];
   bool clean = true;
   for (int i = 0; i < Nu; ++i) {
