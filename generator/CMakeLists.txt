@@ -4,6 +4,7 @@ add_library(holdfast_generator STATIC
   src/condense.cpp
   src/discretize.cpp
   src/emit.cpp
+  src/estimator_design.cpp
   src/generate.cpp
   src/model_adapter.cpp
   src/offset_free.cpp

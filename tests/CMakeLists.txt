@@ -9,6 +9,10 @@ option(HOLDFAST_COMPILE_CHECKS "Build and register the compile-only checks" ON)
 add_library(holdfast_doctest_main OBJECT support/doctest_main.cpp)
 target_link_libraries(holdfast_doctest_main PUBLIC doctest::doctest)
 
+# Every doctest executable, for a build that needs the tests and nothing else (scripts/test's
+# sanitizer stage): a test executable it did not build would be registered as *_NOT_BUILT.
+add_custom_target(holdfast_test_executables)
+
 # holdfast_add_test(<name> SOURCES <files…> LIBS <targets…>)
 function(holdfast_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -18,6 +22,7 @@ function(holdfast_add_test name)
   target_compile_definitions(${name} PRIVATE
     HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   doctest_discover_tests(${name})
+  add_dependencies(holdfast_test_executables ${name})
 endfunction()
 
 foreach(dir models generator runtime generated examples targets fuzz)

@@ -84,7 +84,9 @@ class Emitter {
         g_.spec.name, g_.model.name, g_.model.summary, qp.horizon, FormatDouble(g_.spec.sample_time),
         qp.horizon * qp.num_inputs,
         g_.spec.terminal == TerminalWeight::kDare ? "DARE" : (g_.spec.terminal == TerminalWeight::kMatrix ? "from the spec" : "Q"));
-    out += "\n#include <cstddef>\n\n#include \"holdfast/runtime/mpc_step.hpp\"\n\n";
+    out += "\n#include <cstddef>\n\n";
+    if (g_.estimator) out += "#include \"holdfast/runtime/estimator.hpp\"\n";
+    out += "#include \"holdfast/runtime/mpc_step.hpp\"\n\n";
     out += fmt::format("namespace {} {{\n\n", g_.spec.cpp_namespace);
     out += fmt::format("using Scalar = {};\n\n", is_float_ ? "float" : "double");
     out += fmt::format("inline constexpr int kNumStates = {};\n", qp.num_states);
@@ -134,6 +136,7 @@ class Emitter {
            "                                     InputVector& thrust) noexcept;\n\n";
     out += "/// Forgets the warm start (after a pause or a mode switch).\n";
     out += "void Reset(Workspace& workspace) noexcept;\n\n";
+    if (g_.estimator) out += EstimatorDeclarations();
     out += Descriptor();
     out += fmt::format("}}  // namespace {}\n", g_.spec.cpp_namespace);
     out += "\n// runtime::MpcStep for this Problem is compiled once, in the controller's source (explicit\n"
@@ -150,6 +153,32 @@ class Emitter {
         "                                                              const {0}::StateVector&, const {0}::PreviewMatrix&,\n"
         "                                                              {0}::Workspace&, {0}::InputVector&) noexcept;\n",
         n);
+  }
+
+  /// The estimator's types and data accessor in the header (spec [estimator]).
+  std::string EstimatorDeclarations() const {
+    const EstimatorDesign& e = *g_.estimator;
+    std::string std_list;
+    for (int i = 0; i < static_cast<int>(e.reference_posterior_std.size()); ++i) {
+      std_list += fmt::format("{} {:.3g}{}", g_.model.states[static_cast<size_t>(i)].name, e.reference_posterior_std(i),
+                              i + 1 < e.reference_posterior_std.size() ? ", " : "");
+    }
+    std::string out;
+    out += "/// The multi-rate state estimator of the spec's [estimator] (holdfast/runtime/estimator.hpp): a\n"
+           "/// Kalman filter on this controller's discrete model. Readings are state entries relative to the\n"
+           "/// operating point x_p (problem().operating_state) with their noise variance and age in samples;\n"
+           "/// the input of EstimatorPredict() is the applied thrust minus the trim (problem().trim_input) and\n"
+           "/// its disturbance the first column of the preview. Step() takes x_p + the estimate.\n";
+    out += fmt::format("/// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude\n"
+                       "/// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): {}.\n",
+                       std_list);
+    out += fmt::format("inline constexpr int kEstimatorMaxDelay = {};  // oldest reading fused [samples]\n", g_.spec.estimator_max_delay);
+    out += "using EstimatorModel = runtime::EstimatorModel<Scalar, kNumStates, kNumInputs, kNumPreviewed>;\n";
+    out += "using EstimatorWorkspace = runtime::EstimatorWorkspace<Scalar, kNumStates, kNumInputs, kNumPreviewed, kEstimatorMaxDelay>;\n";
+    out += "using Reading = runtime::Reading<Scalar>;\n";
+    out += "/// The estimator's constant data (A, B, W_p, e, Q, P0, gate).\n";
+    out += "const EstimatorModel& estimator_model() noexcept;\n\n";
+    return out;
   }
 
   /// The traits struct generic code takes as a template parameter (holdfast-validate, the
@@ -210,6 +239,15 @@ class Emitter {
            "                                            InputVector& thrust) noexcept {\n";
     out += "    return " + g_.spec.cpp_namespace + "::Step(x_measured, x_reference, preview, workspace, thrust);\n  }\n";
     out += "  static void Reset(Workspace& workspace) noexcept { " + g_.spec.cpp_namespace + "::Reset(workspace); }\n";
+    if (g_.estimator) {
+      const std::string& n = g_.spec.cpp_namespace;
+      out += "  // The multi-rate estimator of [estimator] (holdfast/runtime/estimator.hpp).\n";
+      out += "  static constexpr bool kHasEstimator = true;\n";
+      out += "  static constexpr int kEstimatorMaxDelay = " + n + "::kEstimatorMaxDelay;\n";
+      out += "  using EstimatorModel = " + n + "::EstimatorModel;\n";
+      out += "  using EstimatorWorkspace = " + n + "::EstimatorWorkspace;\n";
+      out += "  static const EstimatorModel& estimator_model() noexcept { return " + n + "::estimator_model(); }\n";
+    }
     out += "};\n\n";
     return out;
   }
@@ -289,6 +327,18 @@ class Emitter {
           "c_j: |fl(K z + k0) − U_unc| ≤ Σ c_j |z_j| + c_0 componentwise (rounding of the map and of its evaluation).");
     Array(out, "kLinearTermColumnError", c_.linear_term_column_error.transpose(),
           "d_j: |fl(f) − f| ≤ Σ d_j |z_j| + d_0 componentwise, f = F z + f0 as the step forms it (the linear-term path).");
+    if (g_.estimator) {
+      const EstimatorDesign& e = *g_.estimator;
+      Array(out, "kEstimatorState", e.state, "Estimator prediction: A (discrete state matrix).");
+      Array(out, "kEstimatorInput", e.input, "Estimator prediction: B (input: thrust deviation from trim).");
+      if (qp.num_previewed > 0) Array(out, "kEstimatorPreview", e.preview, "Estimator prediction: W_p (previewed channels).");
+      Array(out, "kEstimatorAffine", e.affine.transpose(), "Estimator prediction: e (affine term).");
+      Array(out, "kEstimatorProcessNoise", e.process_noise, "Q = W diag(wrench_noise^2) W^T + diag(state_noise^2) ([estimator]).");
+      Array(out, "kEstimatorInitialVariance", e.initial_variance.transpose(), "diag P0 = initial_std^2 ([estimator]).");
+      out += fmt::format("constexpr EstimatorModel kEstimatorModel{{kEstimatorState, kEstimatorInput, {}, kEstimatorAffine,\n"
+                         "                                       kEstimatorProcessNoise, kEstimatorInitialVariance, {}}};\n\n",
+                         qp.num_previewed > 0 ? "kEstimatorPreview" : "nullptr", Number(g_.spec.estimator_gate));
+    }
     out += "constexpr Problem MakeProblem() {\n  Problem p{};\n";
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
@@ -325,6 +375,7 @@ class Emitter {
            "                       Workspace& workspace, InputVector& thrust) noexcept {\n"
            "  return runtime::MpcStep(kProblem, x_measured, x_reference, preview, workspace, thrust);\n}\n\n";
     out += "void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }\n\n";
+    if (g_.estimator) out += "const EstimatorModel& estimator_model() noexcept { return kEstimatorModel; }\n\n";
     out += fmt::format("}}  // namespace {}\n\n", g_.spec.cpp_namespace);
     out += StepInstantiation();
     return out;

@@ -99,6 +99,10 @@ GeneratedController Generate(const ControllerSpec& spec) {
     g.offset_free = DesignOffsetFree(g.spec, g.model, g.continuous, input_matrix, g.discrete);
     AddOffsetFreeTerms(*g.offset_free, spec, g.discrete, g.qp);
   }
+  if (spec.estimator) {
+    const int vehicle_states = spec.thruster_time_constant > 0.0 ? g.model.num_states - g.model.num_inputs : g.model.num_states;
+    g.estimator = DesignEstimator(g.spec, g.discrete, vehicle_states, g.model.states);
+  }
 
   // Iteration caps the spec left out, and the float accuracy check (docs/spec.md, [solver]).
   const int nz = g.qp.horizon * g.qp.num_inputs;

@@ -57,6 +57,17 @@ int Run(int argc, char** argv) {
                  "it (targets.py count, docs/your-vehicle.md §5) and lower [solver].max_gradient_iterations / "
                  "max_newton_iterations (a capped step still returns its best feasible iterate) or the horizon\n");
     }
+    if (controller.estimator) {
+      const auto& sd = controller.estimator->reference_posterior_std;
+      std::string pose;
+      for (int i = 0; i < static_cast<int>(sd.size()); ++i) {
+        const auto& state = controller.model.states[static_cast<size_t>(i)];
+        if (state.unit == "m" || state.unit == "rad") pose += fmt::format(" {} {:.3g} {}", state.name, sd(i), state.unit);
+      }
+      fmt::print("holdfast-generate: estimator on {} states, readings up to {} samples old ({:.3g} s); steady-state std with every "
+                 "vehicle state read each sample at the reference noise:{}\n",
+                 qp.num_states, s.estimator_max_delay, s.estimator_max_delay * s.sample_time, pose);
+    }
     if (spec.scalar == holdfast::gen::ScalarType::kFloat) {
       fmt::print("holdfast-generate: float rounding floor about {:.3g} input units (tolerance {:.3g}){}\n",
                  controller.float_rounding_floor, s.tolerance,

@@ -248,7 +248,7 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
                                             path, e.source().begin.line, e.source().begin.column, e.description()));
   }
   SpecReader r(root, path);
-  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "offset_free", "solver"});
+  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "offset_free", "estimator", "solver"});
 
   ControllerSpec spec;
   spec.source_path = path;
@@ -438,6 +438,46 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     check("disturbance_noise", spec.disturbance_noise, estimated, false, " (a zero variance freezes the estimate)",
           "use values > 0, e.g. 1.0");
     check("measurement_noise", spec.measurement_noise, model.states, false, "", "use values > 0, e.g. 1e-8");
+  }
+
+  // [estimator]
+  if (const toml::table* est = r.Table("estimator", false)) {
+    r.RejectUnknownKeys(*est, "estimator", {"wrench_noise", "state_noise", "initial_std", "max_delay", "gate"});
+    if (spec.offset_free) {
+      Fail(path, "[estimator]", "not available together with [offset_free] yet (the offset-free step runs its own observer on the state it is given)",
+           "drop one of the two tables");
+    }
+    spec.estimator = true;
+    auto sigmas = [&](const char* key, const std::vector<Signal>& signals, double fallback, bool zero_allowed, const char* fix) {
+      const std::string field = fmt::format("[estimator].{}", key);
+      const toml::node* n = est->get(key);
+      // A table names some signals; the others keep the default.
+      Eigen::VectorXd v = n ? r.SignalVector(*n, field, signals, true, fallback, "signal")
+                            : Eigen::VectorXd::Constant(static_cast<int>(signals.size()), fallback);
+      for (int i = 0; i < static_cast<int>(v.size()); ++i) {
+        if (std::isfinite(v(i)) && (zero_allowed ? v(i) >= 0.0 : v(i) > 0.0)) continue;
+        Fail(path, field, fmt::format("the standard deviation of {} must be {}, got {}", signals[static_cast<size_t>(i)].name,
+                                      zero_allowed ? "finite and non-negative" : "finite and positive", v(i)),
+             fix);
+      }
+      return v;
+    };
+    spec.estimator_wrench_noise = sigmas("wrench_noise", model.disturbances, 1.0, true, "use values >= 0 in N or N m, e.g. 1.0");
+    spec.estimator_state_noise = sigmas("state_noise", model.states, 1e-4, true, "use values >= 0 in state units, e.g. 1e-4");
+    spec.estimator_initial_std = sigmas("initial_std", model.states, 1.0, false, "use values > 0 in state units, e.g. 1.0");
+    const long default_delay = 5;
+    const long delay = r.Integer(est, "estimator", "max_delay", &default_delay, "give the oldest reading's age in samples, e.g. 5");
+    if (delay < 0 || delay > 50) {
+      Fail(path, "[estimator].max_delay", fmt::format("must be in [0, 50] samples, got {}", delay),
+           "use the largest sensor latency over the sample time, rounded up (the workspace holds max_delay + 1 samples)");
+    }
+    spec.estimator_max_delay = static_cast<int>(delay);
+    const double no_gate = 0.0;
+    spec.estimator_gate = r.Number(est, "estimator", "gate", &no_gate, "give the innovation gate in standard deviations, e.g. 5.0");
+    if (!(spec.estimator_gate == 0.0 || (spec.estimator_gate >= 1.0 && std::isfinite(spec.estimator_gate)))) {
+      Fail(path, "[estimator].gate", fmt::format("must be 0 (no gate) or at least 1 standard deviation, got {}", spec.estimator_gate),
+           "use e.g. 5.0, or 0 to fuse every reading");
+    }
   }
 
   // [solver]

@@ -58,3 +58,24 @@ ${holdfast_grid_includes}
 " @ONLY)
 holdfast_add_test(holdfast_grid_tests SOURCES grid_test.cpp LIBS ${holdfast_grid_targets})
 target_include_directories(holdfast_grid_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/grid_include)
+
+# Generated estimators (estimator_test.cpp): every estimator/*.toml generated at build time.
+file(GLOB holdfast_estimator_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/estimator/*.toml)
+set(holdfast_estimator_targets "")
+set(holdfast_estimator_includes "")
+set(holdfast_estimator_list "")
+foreach(spec ${holdfast_estimator_specs})
+  get_filename_component(name ${spec} NAME_WE)
+  holdfast_add_controller(${name} SPEC ${spec})
+  list(APPEND holdfast_estimator_targets holdfast::${name})
+  string(APPEND holdfast_estimator_includes "#include \"${name}/${name}.hpp\"\n")
+  string(APPEND holdfast_estimator_list " X(holdfast::generated::${name}::Descriptor)")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/estimator_include/estimator_controllers.hpp CONTENT
+"// Written by tests/generated/CMakeLists.txt from estimator/*.toml. DO NOT EDIT.
+#pragma once
+${holdfast_estimator_includes}
+#define HOLDFAST_ESTIMATOR_CONTROLLERS(X)${holdfast_estimator_list}
+" @ONLY)
+holdfast_add_test(holdfast_estimator_tests SOURCES estimator_test.cpp LIBS ${holdfast_estimator_targets})
+target_include_directories(holdfast_estimator_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/estimator_include)

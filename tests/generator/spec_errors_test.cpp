@@ -321,6 +321,31 @@ TEST_CASE("Spec error: [preview] channels that are not an array of names are rej
                {"[preview].channels[1]: expected a disturbance name, got 5", "Fix: use one of: w1"});
 }
 
+const std::string kEstimator = std::string(kValidSpec) + "[estimator]\nwrench_noise = 2.0\n";
+
+TEST_CASE("Spec: the [estimator] base spec generates") { CHECK(GenerateError(kEstimator).empty()); }
+
+TEST_CASE("Spec error: [estimator] values out of range name the signal, the value and the fix") {
+  CheckMessage(GenerateError(kEstimator + "state_noise = { theta = -1e-4 }\n"),
+               {"[estimator].state_noise: the standard deviation of theta must be finite and non-negative, got -0.0001",
+                "Fix: use values >= 0 in state units, e.g. 1e-4"});
+  CheckMessage(GenerateError(kEstimator + "initial_std = 0.0\n"),
+               {"[estimator].initial_std: the standard deviation of u must be finite and positive, got 0", "Fix: use values > 0"});
+  CheckMessage(GenerateError(Replace(kEstimator, "wrench_noise = 2.0", "wrench_noise = [1, 1]")),
+               {"[estimator].wrench_noise: expected 6 numbers, one per signal (w1 w2 w3 w4 w5 w6), got 2"});
+  CheckMessage(GenerateError(kEstimator + "max_delay = 51\n"),
+               {"[estimator].max_delay: must be in [0, 50] samples, got 51", "Fix: use the largest sensor latency over the sample time"});
+  CheckMessage(GenerateError(kEstimator + "max_delay = 1.5\n"), {"[estimator].max_delay: expected an integer"});
+  CheckMessage(GenerateError(kEstimator + "gate = 0.5\n"),
+               {"[estimator].gate: must be 0 (no gate) or at least 1 standard deviation, got 0.5", "Fix: use e.g. 5.0"});
+  CheckMessage(GenerateError(kEstimator + "sensors = 1\n"), {"[estimator].sensors", "unknown"});
+}
+
+TEST_CASE("Spec error: [estimator] together with [offset_free] is refused (not yet available)") {
+  CheckMessage(GenerateError(kEstimator + "[offset_free]\nchannels = [\"w1\"]\n"),
+               {"[estimator]: not available together with [offset_free] yet", "Fix: drop one of the two tables"});
+}
+
 const std::string kOffsetFree = std::string(kValidSpec) + "[offset_free]\nchannels = [\"w1\", \"w3\"]\n";
 
 TEST_CASE("Spec: the offset-free base spec generates") { CHECK(GenerateError(kOffsetFree).empty()); }

@@ -10,6 +10,7 @@
 #include "holdfast/gen/condense.hpp"
 #include "holdfast/gen/discretize.hpp"
 #include "holdfast/gen/model_adapter.hpp"
+#include "holdfast/gen/estimator_design.hpp"
 #include "holdfast/gen/offset_free.hpp"
 #include "holdfast/gen/riccati.hpp"
 #include "holdfast/gen/spec.hpp"
@@ -30,6 +31,7 @@ struct GeneratedController {
   std::optional<RiccatiSolution> riccati;    ///< when terminal = "dare"
   CondensedQp qp;
   std::optional<OffsetFreeDesign> offset_free;  ///< when the spec has [offset_free]
+  std::optional<EstimatorDesign> estimator;     ///< when the spec has [estimator]
   std::string digest;                        ///< SHA-256 of the inputs (spec bytes, model, version)
   bool newton_cap_derived = false, gradient_cap_derived = false;  ///< caps derived from the problem (spec left them out)
   double float_rounding_floor = 0.0;         ///< float: estimate of the bound the certificate cannot go below [input units]

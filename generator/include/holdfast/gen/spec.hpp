@@ -58,6 +58,15 @@ struct ControllerSpec {
   Eigen::VectorXd disturbance_noise;        ///< process noise variance on d (per estimated channel)
   Eigen::VectorXd measurement_noise;        ///< measurement noise variance on x (nx)
 
+  /// Multi-rate state estimator (optional [estimator]; runtime/estimator.hpp): a Kalman filter
+  /// on the controller's discrete model for sensors that read states directly.
+  bool estimator = false;
+  Eigen::VectorXd estimator_wrench_noise;  ///< σ of the unmodelled wrench, held over a sample, per disturbance channel
+  Eigen::VectorXd estimator_state_noise;   ///< σ added per sample on each state [state units]
+  Eigen::VectorXd estimator_initial_std;   ///< σ of each state after a reset [state units]
+  int estimator_max_delay = 0;             ///< age of the oldest reading fused [samples]
+  double estimator_gate = 0.0;             ///< innovation gate [σ]; 0: none
+
   int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase; kDerivedCap: Generate() derives it
   int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase; kDerivedCap: derived
   double tolerance = 0.0;            ///< solver termination: bound on |U − U*|₂ [input units]
