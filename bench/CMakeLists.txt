@@ -26,3 +26,9 @@ target_link_libraries(holdfast-bench-step PRIVATE holdfast::runtime holdfast::mo
 target_include_directories(holdfast-bench-step PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/generated)
 target_compile_options(holdfast-bench-step PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 target_compile_definitions(holdfast-bench-step PRIVATE HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# The multi-rate estimator (runtime/estimator.hpp) per sample, at the generated estimators' sizes
+# (docs/spec.md, [estimator]).
+add_executable(holdfast-bench-estimator bench_estimator.cpp)
+target_link_libraries(holdfast-bench-estimator PRIVATE holdfast::runtime holdfast::warnings benchmark::benchmark)
+target_compile_options(holdfast-bench-estimator PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
