@@ -262,6 +262,25 @@ TEST_CASE("Estimator: readings that break the contract are counted and change no
   CHECK(untouched.head == dirty.head);
 }
 
+TEST_CASE("Estimator: a reading far more precise than the prior keeps the variance positive (float)") {
+  // P_ii = 1, r = 1e-10: in float 1 + 1e-10 rounds to 1 and P_ii − P_ii²/s to 0, which would read
+  // as a corrupt covariance and restart the filter; the exact form P_ii r / s keeps it at 1e-10.
+  const TestSystem s = MakeSystem(9);
+  TestSystem unit = s;
+  unit.p0 = LVector::Constant(kNx, 1.0L);
+  const ModelData<float> data(unit);
+  EstimatorWorkspace<float, kNx, kNu, kNw, kMaxDelay> ws;
+  EstimatorReset(data.model, Eigen::Matrix<float, kNx, 1>::Zero(), ws);
+  const Reading<float> precise{6, 0.25f, 1e-10f, 0};
+  const EstimatorInfo info = EstimatorUpdate(data.model, &precise, 1, ws);
+  CHECK(info.status == SolveStatus::kConverged);
+  CHECK(!info.restarted);
+  CHECK(ws.estimate(6) == doctest::Approx(0.25f));
+  CHECK(ws.covariance(6, 6) > 0.0f);
+  CHECK(ws.covariance(6, 6) == doctest::Approx(1e-10f).epsilon(1e-3));
+  for (int i = 0; i < kNx; ++i) CHECK(ws.covariance(i, i) > 0.0f);
+}
+
 TEST_CASE("Estimator: the innovation gate drops an outlier and keeps a reading within it") {
   const TestSystem s = MakeSystem(5);
   const ModelData<double> data(s, 5.0);

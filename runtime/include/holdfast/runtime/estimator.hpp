@@ -35,6 +35,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -128,6 +129,9 @@ template <typename Scalar>
 }
 
 /// One scalar measurement update of (x, P) with y = x_i + noise(r); false when gated out.
+/// The measured variance is set in its exact form P_ii r / s, and no variance may fall below
+/// ε times its prior value: with a reading far more precise than the prior (r < ε P_ii in
+/// float) the plain P_ii − P_ii²/s rounds to 0, which would read as a corrupt covariance.
 template <typename Vector, typename Matrix, typename Scalar>
 [[nodiscard]] bool FuseReading(Vector& x, Matrix& p, int i, Scalar value, Scalar variance, Scalar gate) noexcept {
   const Scalar s = p(i, i) + variance;
@@ -136,7 +140,13 @@ template <typename Vector, typename Matrix, typename Scalar>
   const Vector k = p.col(i) / s;
   x.noalias() += k * innovation;
   const Vector pi = p.col(i);
+  const Vector floor = p.diagonal() * std::numeric_limits<Scalar>::epsilon();
+  const Scalar measured = pi(i) * variance / s;
   p.noalias() -= k * pi.transpose();  // P − P eᵢ eᵢᵀ P / s
+  p(i, i) = measured;
+  for (int j = 0; j < p.rows(); ++j) {
+    if (!(p(j, j) >= floor(j))) p(j, j) = floor(j);
+  }
   return true;
 }
 
