@@ -37,45 +37,32 @@ if(HOLDFAST_COMPILE_CHECKS)
   endif()
 endif()
 
-# The size grid (grid_test.cpp): every grid/*.toml generated at build time with
-# holdfast_add_controller (so the in-project function is tested too), in one test executable.
-file(GLOB holdfast_grid_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/grid/*.toml)
-set(holdfast_grid_targets "")
-set(holdfast_grid_includes "")
-set(holdfast_grid_list "")
-foreach(spec ${holdfast_grid_specs})
-  get_filename_component(name ${spec} NAME_WE)
-  holdfast_add_controller(${name} SPEC ${spec})
-  list(APPEND holdfast_grid_targets holdfast::${name})
-  string(APPEND holdfast_grid_includes "#include \"${name}/${name}.hpp\"\n")
-  string(APPEND holdfast_grid_list " X(holdfast::generated::${name}::Descriptor)")
-endforeach()
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/grid_include/grid_controllers.hpp CONTENT
-"// Written by tests/generated/CMakeLists.txt from grid/*.toml. DO NOT EDIT.
+# holdfast_add_generated_test(<executable> <folder> <source> <macro>): every <folder>/*.toml
+# generated at build time with holdfast_add_controller (so the in-project function is tested
+# too) and linked into one test executable, which includes <folder>_controllers.hpp (written
+# here: the controllers' headers and <macro>(X), X applied to each Descriptor).
+function(holdfast_add_generated_test executable folder source macro)
+  file(GLOB specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.toml)
+  set(targets "")
+  set(includes "")
+  set(list "")
+  foreach(spec ${specs})
+    get_filename_component(name ${spec} NAME_WE)
+    holdfast_add_controller(${name} SPEC ${spec})
+    list(APPEND targets holdfast::${name})
+    string(APPEND includes "#include \"${name}/${name}.hpp\"\n")
+    string(APPEND list " X(holdfast::generated::${name}::Descriptor)")
+  endforeach()
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${folder}_include/${folder}_controllers.hpp CONTENT
+"// Written by tests/generated/CMakeLists.txt from ${folder}/*.toml. DO NOT EDIT.
 #pragma once
-${holdfast_grid_includes}
-#define HOLDFAST_GRID_CONTROLLERS(X)${holdfast_grid_list}
+${includes}
+#define ${macro}(X)${list}
 " @ONLY)
-holdfast_add_test(holdfast_grid_tests SOURCES grid_test.cpp LIBS ${holdfast_grid_targets})
-target_include_directories(holdfast_grid_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/grid_include)
+  holdfast_add_test(${executable} SOURCES ${source} LIBS ${targets})
+  target_include_directories(${executable} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${folder}_include)
+endfunction()
 
-# Generated estimators (estimator_test.cpp): every estimator/*.toml generated at build time.
-file(GLOB holdfast_estimator_specs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/estimator/*.toml)
-set(holdfast_estimator_targets "")
-set(holdfast_estimator_includes "")
-set(holdfast_estimator_list "")
-foreach(spec ${holdfast_estimator_specs})
-  get_filename_component(name ${spec} NAME_WE)
-  holdfast_add_controller(${name} SPEC ${spec})
-  list(APPEND holdfast_estimator_targets holdfast::${name})
-  string(APPEND holdfast_estimator_includes "#include \"${name}/${name}.hpp\"\n")
-  string(APPEND holdfast_estimator_list " X(holdfast::generated::${name}::Descriptor)")
-endforeach()
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/estimator_include/estimator_controllers.hpp CONTENT
-"// Written by tests/generated/CMakeLists.txt from estimator/*.toml. DO NOT EDIT.
-#pragma once
-${holdfast_estimator_includes}
-#define HOLDFAST_ESTIMATOR_CONTROLLERS(X)${holdfast_estimator_list}
-" @ONLY)
-holdfast_add_test(holdfast_estimator_tests SOURCES estimator_test.cpp LIBS ${holdfast_estimator_targets})
-target_include_directories(holdfast_estimator_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/estimator_include)
+# The size grid (grid_test.cpp) and the generated estimators (estimator_test.cpp).
+holdfast_add_generated_test(holdfast_grid_tests grid grid_test.cpp HOLDFAST_GRID_CONTROLLERS)
+holdfast_add_generated_test(holdfast_estimator_tests estimator estimator_test.cpp HOLDFAST_ESTIMATOR_CONTROLLERS)

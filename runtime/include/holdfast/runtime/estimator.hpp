@@ -137,9 +137,9 @@ template <typename Vector, typename Matrix, typename Scalar>
   const Scalar s = p(i, i) + variance;
   const Scalar innovation = value - x(i);
   if (gate > Scalar(0) && innovation * innovation > gate * gate * s) return false;
-  const Vector k = p.col(i) / s;
-  x.noalias() += k * innovation;
   const Vector pi = p.col(i);
+  const Vector k = pi / s;
+  x.noalias() += k * innovation;
   const Vector floor = p.diagonal() * std::numeric_limits<Scalar>::epsilon();
   const Scalar measured = pi(i) * variance / s;
   p.noalias() -= k * pi.transpose();  // P − P eᵢ eᵢᵀ P / s
