@@ -9,6 +9,8 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -293,6 +295,94 @@ TEST_CASE("Generated controllers: the certificate constants bound the stored H's
   CheckCertificateConstants(generated::koch2017_offset_free_lagged::problem(), "koch2017_offset_free_lagged");
   CheckCertificateConstants(generated::bluerov2_heavy::problem(), "bluerov2_heavy");
   CheckCertificateConstants(generated::bluerov2_heavy_offset_free::problem(), "bluerov2_heavy_offset_free");
+}
+
+
+// Run-time bounds (MpcSetInputBounds): a thruster known to be dead gets exactly 0 N over the
+// whole plan, and the plan is the optimum of the QP with that thruster fixed (the independent
+// long-double primal active set of support/reference_box_qp.hpp), for every thruster of the
+// thesis controller and of the rate-limited one; invalid bounds change nothing.
+TEST_CASE("Step: run-time input bounds: a dead thruster gets 0 N and the others take its share") {
+  const auto check = [](const auto& p, auto& workspace, auto step, int dead) {
+    using Problem = std::decay_t<decltype(p)>;
+    constexpr int nu = Problem::kNumInputs, nz = Problem::kNumDecisionVariables;
+    typename Problem::InputVector lower = Eigen::Map<const typename Problem::InputVector>(p.input_lower);
+    typename Problem::InputVector upper = Eigen::Map<const typename Problem::InputVector>(p.input_upper);
+    lower(dead) = 0.0;
+    upper(dead) = 0.0;
+    REQUIRE(runtime::MpcSetInputBounds(p, workspace, lower, upper) == SolveStatus::kConverged);
+    using StateVector = typename Problem::StateVector;
+    using PreviewMatrix = typename Problem::PreviewMatrix;
+    StateVector x = StateVector::Zero();
+    if constexpr (Problem::kNumStates > 12) x.template tail<nu>() = Eigen::Map<const typename Problem::InputVector>(p.trim_input);
+    x.template segment<6>(6) << 0.05, -0.04, 0.05, 0.0, 0.03, -0.03;  // a pose error on every axis: every thruster works
+    typename Problem::InputVector thrust;
+    for (int k = 0; k < 3; ++k) {
+      const auto info = step(x, workspace, thrust);
+      REQUIRE(info.status == SolveStatus::kConverged);
+      CHECK(thrust(dead) == 0.0);
+      for (int i = 0; i < nu; ++i) {
+        CHECK(thrust(i) >= p.input_lower[i]);
+        CHECK(thrust(i) <= p.input_upper[i]);
+      }
+      for (int j = 0; j < Problem::kHorizon; ++j) CHECK(workspace.solution(j * nu + dead) == doctest::Approx(-p.trim_input[dead]).epsilon(1e-12));
+    }
+    // The last plan against the reference optimum of the same QP (the step's own boxes, whose
+    // construction the tests above check; the dead thruster's entries fixed at −F_trim).
+    const Eigen::VectorXd lb = workspace.lower.template cast<double>(), ub = workspace.upper.template cast<double>();
+    for (int j = 0; j < Problem::kHorizon; ++j) {
+      CHECK(lb(j * nu + dead) == -p.trim_input[dead]);
+      CHECK(ub(j * nu + dead) == -p.trim_input[dead]);
+    }
+    StateVector ref = StateVector::Zero();
+    if constexpr (Problem::kNumStates > 12) ref.template tail<nu>() = Eigen::Map<const typename Problem::InputVector>(p.trim_input);
+    const testing::LongVector f = testing::ExactLinearTerm(p, x, ref, PreviewMatrix::Zero().eval());
+    const testing::LongVector exact = testing::ReferenceBoxQp(testing::HessianOf(p), f, lb, ub, Eigen::VectorXd::Zero(nz));
+    const double error = static_cast<double>((exact - workspace.solution.template cast<long double>()).norm());
+    CAPTURE(dead);
+    CHECK(error <= p.tolerance);
+    // Without the bounds, the same state asks that thruster for thrust: the case is not void.
+    runtime::MpcClearInputBounds(workspace);
+    typename Problem::InputVector free_thrust;
+    REQUIRE(step(x, workspace, free_thrust).status != SolveStatus::kInvalidInput);
+    CHECK(std::abs(free_thrust(dead)) > 0.5);
+    return error;
+  };
+  double worst = 0.0;
+  for (int dead = 0; dead < 6; ++dead) {
+    auto w = std::make_unique<ctl::Workspace>();
+    ctl::Reset(*w);
+    worst = std::max(worst, check(ctl::problem(), *w, [](const auto& x, auto& ws, auto& u) {
+      return ctl::Step(x, ctl::StateVector::Zero(), ctl::PreviewMatrix::Zero(), ws, u); }, dead));
+    auto l = std::make_unique<lag::Workspace>();
+    lag::Reset(*l);
+    worst = std::max(worst, check(lag::problem(), *l, [](const auto& x, auto& ws, auto& u) {
+      lag::StateVector ref = lag::StateVector::Zero();
+      ref.tail<6>() = Eigen::Map<const lag::InputVector>(lag::problem().trim_input);
+      return lag::Step(x, ref, lag::PreviewMatrix::Zero(), ws, u); }, dead));
+  }
+  MESSAGE("dead thruster: worst |U - U*| against the reference ", worst, " N");
+
+  // Invalid bounds are refused and change nothing.
+  const auto& p = ctl::problem();
+  auto w = std::make_unique<ctl::Workspace>();
+  ctl::Reset(*w);
+  ctl::InputVector lower = ctl::InputVector::Constant(-10.0), upper = ctl::InputVector::Constant(10.0);
+  REQUIRE(runtime::MpcSetInputBounds(p, *w, lower, upper) == SolveStatus::kConverged);
+  for (const auto& [low, high] : {std::pair{kNaN, 1.0}, std::pair{2.0, 1.0}, std::pair{60.0, 70.0}, std::pair{-kInf, 0.0}}) {
+    ctl::InputVector bad_lower = lower, bad_upper = upper;
+    bad_lower(2) = low;
+    bad_upper(2) = high;
+    CHECK(runtime::MpcSetInputBounds(p, *w, bad_lower, bad_upper) == SolveStatus::kInvalidInput);
+    CHECK(w->input_lower_now == lower);
+    CHECK(w->input_upper_now == upper);
+  }
+  // Bounds wider than the spec's are clipped to them.
+  REQUIRE(runtime::MpcSetInputBounds(p, *w, ctl::InputVector::Constant(-500.0), ctl::InputVector::Constant(500.0)) == SolveStatus::kConverged);
+  for (int i = 0; i < 6; ++i) {
+    CHECK(w->input_lower_now(i) == p.input_lower[i]);
+    CHECK(w->input_upper_now(i) == p.input_upper[i]);
+  }
 }
 
 }  // namespace

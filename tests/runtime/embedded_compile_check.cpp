@@ -1,6 +1,7 @@
 // Compiled with -fno-exceptions -fno-rtti -Werror (tests/runtime/CMakeLists.txt); never run.
 // Instantiates the whole solver for both scalars, an odd size and the largest size, as firmware would.
 #include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/estimated_step.hpp"
 #include "holdfast/runtime/estimator.hpp"
 #include "holdfast/runtime/status.hpp"
 
@@ -68,5 +69,28 @@ template EstimatorInfo InstantiateEstimator<double, 12>(const EstimatorModel<dou
 template EstimatorInfo InstantiateEstimator<float, 18>(const EstimatorModel<float, 18, 8, 6>&, const Reading<float>*, int,
                                                        const Eigen::Matrix<float, 8, 1>&, const Eigen::Matrix<float, 6, 1>&,
                                                        EstimatorWorkspace<float, 18, 8, 6, 5>&) noexcept;
+
+// The controller step on sensor readings (plain and offset-free, whose estimator carries the
+// disturbance states) and the run-time input bounds.
+template <typename Scalar, int Nu, int Nd>
+StepInfo InstantiateEstimatedStep(const MpcProblem<Scalar, 12, Nu, 6, 10, Nd>& problem,
+                                  const EstimatorModel<Scalar, 12 + Nd, Nu, 6>& model, const Reading<Scalar>* readings, int count,
+                                  const Eigen::Matrix<Scalar, 12, 1>& reference, const Eigen::Matrix<Scalar, 6, 10>& preview,
+                                  EstimatorWorkspace<Scalar, 12 + Nd, Nu, 6, 5>& estimator,
+                                  typename MpcProblem<Scalar, 12, Nu, 6, 10, Nd>::Workspace& workspace,
+                                  Eigen::Matrix<Scalar, Nu, 1>& thrust) noexcept {
+  EstimatorInfo info;
+  if (MpcSetInputBounds(problem, workspace, thrust, thrust) != SolveStatus::kConverged) MpcClearInputBounds(workspace);
+  return EstimatedStep(problem, model, readings, count, reference, preview, estimator, workspace, thrust, &info);
+}
+
+template StepInfo InstantiateEstimatedStep<double, 8, 0>(const MpcProblem<double, 12, 8, 6, 10, 0>&, const EstimatorModel<double, 12, 8, 6>&,
+                                                         const Reading<double>*, int, const Eigen::Matrix<double, 12, 1>&,
+                                                         const Eigen::Matrix<double, 6, 10>&, EstimatorWorkspace<double, 12, 8, 6, 5>&,
+                                                         MpcProblem<double, 12, 8, 6, 10, 0>::Workspace&, Eigen::Matrix<double, 8, 1>&) noexcept;
+template StepInfo InstantiateEstimatedStep<float, 6, 3>(const MpcProblem<float, 12, 6, 6, 10, 3>&, const EstimatorModel<float, 15, 6, 6>&,
+                                                        const Reading<float>*, int, const Eigen::Matrix<float, 12, 1>&,
+                                                        const Eigen::Matrix<float, 6, 10>&, EstimatorWorkspace<float, 15, 6, 6, 5>&,
+                                                        MpcProblem<float, 12, 6, 6, 10, 3>::Workspace&, Eigen::Matrix<float, 6, 1>&) noexcept;
 
 }  // namespace holdfast::runtime

@@ -18,7 +18,8 @@
 /// - No heap, no exceptions, bounded work (the solver's iteration caps); all memory is the
 ///   caller's Workspace (one per controller instance, nothing hidden in statics).
 /// - `thrust` is always finite and within the absolute input bounds [input_lower, input_upper],
-///   whatever the inputs and whatever the Workspace holds.
+///   whatever the inputs and whatever the Workspace holds; with run-time bounds
+///   (MpcSetInputBounds(): a thruster known to be dead gets 0 N) also within those.
 /// - kInvalidInput exactly when a state, reference or preview entry is non-finite or larger in
 ///   magnitude than kSignalLimit (or the solver rejects the data): then `thrust` is the trim
 ///   thrust F_trim (the equilibrium at the operating point) clamped to the bounds and, with a
@@ -92,7 +93,7 @@ constexpr std::size_t MpcWorkspaceBytes(int nx, int nu, int np, int n, int nd, s
   const auto nz = static_cast<std::size_t>(nu) * static_cast<std::size_t>(n);
   const auto nq = 2 * static_cast<std::size_t>(nx) + static_cast<std::size_t>(np) * static_cast<std::size_t>(n) +
                   static_cast<std::size_t>(nd);
-  return BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 2 * padded(static_cast<std::size_t>(nu) * s) +
+  return BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 4 * padded(static_cast<std::size_t>(nu) * s) +
          padded(static_cast<std::size_t>(nx) * s) + padded(static_cast<std::size_t>(nd) * s) +
          padded(static_cast<std::size_t>(np) * s) + 64;
 }
@@ -128,6 +129,10 @@ struct MpcProblem {
     alignas(64) Vector<kNumParameters> parameters;  ///< z of the unconstrained map
     alignas(64) Vector<Nu * N> unconstrained;  ///< K z + k0 of the last step
     alignas(64) Vector<Nu> previous_thrust = Vector<Nu>::Zero();  ///< F[k−1], absolute (rate limits)
+    /// Run-time absolute bounds (MpcSetInputBounds(): a thruster known to be dead, derated), within
+    /// the spec's; used only with has_input_bounds.
+    alignas(64) Vector<Nu> input_lower_now = Vector<Nu>::Zero();
+    alignas(64) Vector<Nu> input_upper_now = Vector<Nu>::Zero();
     // Offset-free state (unused when Nd = 0).
     alignas(64) Vector<Nx> state_estimate = Vector<Nx>::Zero();         ///< x̂ − x_p
     alignas(64) Vector<Nd> disturbance_estimate = Vector<Nd>::Zero();   ///< d̂
@@ -136,6 +141,7 @@ struct MpcProblem {
     alignas(64) bool has_solution = false;  ///< whether `solution` may seed the next step
     bool has_previous_thrust = false;       ///< false: F[k−1] = F_trim
     bool has_estimate = false;
+    bool has_input_bounds = false;          ///< input_lower_now / input_upper_now apply
   };
 
   const Scalar* operating_state = nullptr;   ///< x_p (Nx)
@@ -207,19 +213,32 @@ void SanitisePreviousThrust(const Problem& p, typename Problem::Workspace& w) no
   w.has_previous_thrust = true;
 }
 
+/// The absolute bounds of input i now: the spec's, or the run-time ones (MpcSetInputBounds(),
+/// which keeps them within the spec's).
+template <typename Problem>
+void AbsoluteBounds(const Problem& p, const typename Problem::Workspace& w, int i, typename Problem::Scalar& low,
+                    typename Problem::Scalar& high) noexcept {
+  low = w.has_input_bounds ? w.input_lower_now(i) : p.input_lower[i];
+  high = w.has_input_bounds ? w.input_upper_now(i) : p.input_upper[i];
+}
+
 /// Bounds of the thrust at stage `stage` (0-based): the absolute bounds, intersected with the
 /// reachable set F[k−1] ± (stage + 1)Δ under a rate limit (F[k−1] sanitised, so low ≤ high).
+/// When run-time bounds leave the reachable set (a thruster declared dead while commanded
+/// away from 0), the run-time bounds win: the nearest point of them to the reachable set.
 template <typename Problem>
 void StageBounds(const Problem& p, const typename Problem::Workspace& w, int i, int stage,
                  typename Problem::Scalar& low, typename Problem::Scalar& high) noexcept {
   using Scalar = typename Problem::Scalar;
-  low = p.input_lower[i];
-  high = p.input_upper[i];
+  Scalar absolute_low, absolute_high;
+  AbsoluteBounds(p, w, i, absolute_low, absolute_high);
+  low = absolute_low;
+  high = absolute_high;
   if (p.rate_limit != nullptr) {
     const Scalar previous = w.previous_thrust(i);
     const Scalar reach = Scalar(stage + 1) * p.rate_limit[i];
-    if (previous - reach > low) low = previous - reach;
-    if (previous + reach < high) high = previous + reach;
+    low = Clamp(previous - reach > low ? previous - reach : low, absolute_low, absolute_high);
+    high = Clamp(previous + reach < high ? previous + reach : high, absolute_low, absolute_high);
   }
 }
 
@@ -235,7 +254,12 @@ void ThrustFromSolution(const Problem& p, const typename Problem::Workspace& w, 
     StageBounds(p, w, i, 0, low, high);
     const Scalar trim = p.trim_input[i];
     const Scalar value = trim + solution(i);
-    thrust(i) = Clamp(Clamp(value == value ? value : trim, low, high), p.input_lower[i], p.input_upper[i]);
+    Scalar absolute_low, absolute_high;
+    AbsoluteBounds(p, w, i, absolute_low, absolute_high);
+    // Last, the spec's bounds, which hold whatever the Workspace holds (run-time bounds written
+    // into it by hand are not trusted).
+    thrust(i) = Clamp(Clamp(Clamp(value == value ? value : trim, low, high), absolute_low, absolute_high), p.input_lower[i],
+                      p.input_upper[i]);
   }
 }
 
@@ -270,6 +294,37 @@ Scalar SqrtOf(Scalar value) noexcept {
 
 }  // namespace detail
 
+/// Run-time absolute input bounds, for every stage of the horizon until cleared: a thruster
+/// known to be dead gets lower = upper = 0 and the QP redistributes its share; a derated one a
+/// narrower box. They are intersected with the spec's bounds, and the step's thrust stays
+/// within them (with a rate limit, they win over it). Returns kInvalidInput and changes nothing
+/// when an entry is not finite, lower > upper, or the box misses the spec's box. MpcReset()
+/// keeps them.
+template <typename Problem>
+[[nodiscard]] SolveStatus MpcSetInputBounds(const Problem& p, typename Problem::Workspace& w,
+                                            const typename Problem::InputVector& lower,
+                                            const typename Problem::InputVector& upper) noexcept {
+  using Scalar = typename Problem::Scalar;
+  typename Problem::InputVector low, high;
+  for (int i = 0; i < Problem::kNumInputs; ++i) {
+    const bool finite = std::abs(lower(i)) <= std::numeric_limits<Scalar>::max() && std::abs(upper(i)) <= std::numeric_limits<Scalar>::max();
+    if (!finite || !(lower(i) <= upper(i))) return SolveStatus::kInvalidInput;
+    low(i) = lower(i) > p.input_lower[i] ? lower(i) : p.input_lower[i];
+    high(i) = upper(i) < p.input_upper[i] ? upper(i) : p.input_upper[i];
+    if (!(low(i) <= high(i))) return SolveStatus::kInvalidInput;
+  }
+  w.input_lower_now = low;
+  w.input_upper_now = high;
+  w.has_input_bounds = true;
+  return SolveStatus::kConverged;
+}
+
+/// Back to the spec's input bounds.
+template <typename Workspace>
+void MpcClearInputBounds(Workspace& workspace) noexcept {
+  workspace.has_input_bounds = false;
+}
+
 /// Forgets the warm start.
 template <typename Workspace>
 void MpcReset(Workspace& workspace) noexcept {
@@ -278,14 +333,18 @@ void MpcReset(Workspace& workspace) noexcept {
   workspace.has_previous_thrust = false;
 }
 
-/// One controller sample (see the file comment for the contract).
+namespace detail {
+
+/// MpcStep(), with the offset-free disturbance estimate from outside when `disturbance` is
+/// given (then x_measured is the estimate and the built-in observer does not run).
 template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
-[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+[[nodiscard]] StepInfo MpcStepImpl(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust,
+                                   const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>* disturbance) noexcept {
   using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
   constexpr int Nz = Problem::kNumDecisionVariables;
   constexpr int Nq = Problem::kNumParameters;
@@ -301,7 +360,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   StepInfo info;
   info.optimality = std::numeric_limits<double>::infinity();
   if (!detail::WithinSignalLimit(x_measured) || !detail::WithinSignalLimit(x_reference) ||
-      !detail::WithinSignalLimit(preview)) {
+      !detail::WithinSignalLimit(preview) || (disturbance != nullptr && !detail::WithinSignalLimit(*disturbance))) {
     detail::SafeThrust(p, w, thrust);
     info.status = SolveStatus::kInvalidInput;
     return info;
@@ -314,7 +373,11 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     using InputMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nu, Nu == 1 ? Eigen::ColMajor : kRowMajor>>;
     using EstimateMap = Eigen::Map<const Eigen::Matrix<Scalar, Nx, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
     using GainMap = Eigen::Map<const Eigen::Matrix<Scalar, Nd, Nx, kRowMajor>>;
-    if (w.has_estimate) {
+    if (disturbance != nullptr) {  // an outside estimator's x̂ and d̂
+      w.state_estimate = deviation;
+      w.disturbance_estimate = *disturbance;
+      w.has_estimate = true;
+    } else if (w.has_estimate) {
       typename Problem::StateVector prior = SquareMap(p.observer_state) * w.state_estimate;
       prior.noalias() += InputMap(p.observer_input) * w.previous_input;
       if constexpr (Np > 0) {
@@ -340,7 +403,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   }
   w.lower = DecisionMap(p.deviation_lower);
   w.upper = DecisionMap(p.deviation_upper);
-  if (p.rate_limit != nullptr) {
+  if (p.rate_limit != nullptr || w.has_input_bounds) {
     for (int j = 0; j < N; ++j) {
       for (int i = 0; i < Nu; ++i) {
         Scalar low, high;
@@ -522,6 +585,36 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
   }
   finish(solve, StepPath::kLinearTerm);
   return info;
+}
+
+}  // namespace detail
+
+/// One controller sample (see the file comment for the contract).
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
+[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+  return detail::MpcStepImpl(p, x_measured, x_reference, preview, w, thrust,
+                             static_cast<const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>*>(nullptr));
+}
+
+/// An offset-free controller's sample (Nd > 0) on an outside estimate of its state and of its
+/// disturbance states (the augmented estimator of estimated_step.hpp): the built-in observer
+/// does not run; x_estimate and the disturbance estimate are checked like x_measured
+/// (kInvalidInput beyond kSignalLimit or non-finite). Otherwise the contract of MpcStep().
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
+[[nodiscard]] StepInfo MpcStepWithEstimate(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_estimate,
+                                           const Eigen::Matrix<Scalar, Nd, 1>& disturbance_estimate,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+  static_assert(Nd > 0, "MpcStepWithEstimate: for offset-free controllers (Nd > 0); use MpcStep");
+  return detail::MpcStepImpl(p, x_estimate, x_reference, preview, w, thrust, &disturbance_estimate);
 }
 
 }  // namespace holdfast::runtime
