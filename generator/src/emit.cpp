@@ -85,7 +85,7 @@ class Emitter {
         qp.horizon * qp.num_inputs,
         g_.spec.terminal == TerminalWeight::kDare ? "DARE" : (g_.spec.terminal == TerminalWeight::kMatrix ? "from the spec" : "Q"));
     out += "\n#include <cstddef>\n\n";
-    if (g_.estimator) out += "#include \"holdfast/runtime/estimator.hpp\"\n";
+    if (g_.estimator) out += "#include \"holdfast/runtime/estimated_step.hpp\"\n";
     out += "#include \"holdfast/runtime/mpc_step.hpp\"\n\n";
     out += fmt::format("namespace {} {{\n\n", g_.spec.cpp_namespace);
     out += fmt::format("using Scalar = {};\n\n", is_float_ ? "float" : "double");
@@ -159,9 +159,15 @@ class Emitter {
   std::string EstimatorDeclarations() const {
     const EstimatorDesign& e = *g_.estimator;
     std::string std_list;
-    for (int i = 0; i < static_cast<int>(e.reference_posterior_std.size()); ++i) {
-      std_list += fmt::format("{} {:.3g}{}", g_.model.states[static_cast<size_t>(i)].name, e.reference_posterior_std(i),
-                              i + 1 < e.reference_posterior_std.size() ? ", " : "");
+    const int states = static_cast<int>(g_.model.states.size());
+    for (int i = 0; i < states; ++i) {
+      std_list += fmt::format("{} {:.3g}{}", g_.model.states[static_cast<size_t>(i)].name, e.reference_posterior_std(i), i + 1 < states ? ", " : "");
+    }
+    if (g_.offset_free) {
+      for (size_t k = 0; k < g_.offset_free->channels.size(); ++k) {
+        std_list += fmt::format(", d_{} {:.3g}", g_.model.disturbances[static_cast<size_t>(g_.offset_free->channels[k])].name,
+                                e.reference_posterior_std(states + static_cast<int>(k)));
+      }
     }
     std::string out;
     out += "/// The multi-rate state estimator of the spec's [estimator] (holdfast/runtime/estimator.hpp): a\n"
@@ -173,11 +179,26 @@ class Emitter {
                        "/// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): {}.\n",
                        std_list);
     out += fmt::format("inline constexpr int kEstimatorMaxDelay = {};  // oldest reading fused [samples]\n", g_.spec.estimator_max_delay);
-    out += "using EstimatorModel = runtime::EstimatorModel<Scalar, kNumStates, kNumInputs, kNumPreviewed>;\n";
-    out += "using EstimatorWorkspace = runtime::EstimatorWorkspace<Scalar, kNumStates, kNumInputs, kNumPreviewed, kEstimatorMaxDelay>;\n";
+    if (g_.offset_free) {
+      out += "/// The estimator's state is [x - x_p; d]: the controller's states and its kNumEstimated disturbance\n"
+             "/// states (StepWithReadings() steps on both; the built-in observer does not run).\n";
+      out += "inline constexpr int kEstimatorStates = kNumStates + kNumEstimated;\n";
+    } else {
+      out += "inline constexpr int kEstimatorStates = kNumStates;\n";
+    }
+    out += "using EstimatorModel = runtime::EstimatorModel<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed>;\n";
+    out += "using EstimatorWorkspace = runtime::EstimatorWorkspace<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed, kEstimatorMaxDelay>;\n";
     out += "using Reading = runtime::Reading<Scalar>;\n";
     out += "/// The estimator's constant data (A, B, W_p, e, Q, P0, gate).\n";
     out += "const EstimatorModel& estimator_model() noexcept;\n\n";
+    out += "/// One controller sample on sensor readings (holdfast/runtime/estimated_step.hpp): fuses the\n"
+           "/// readings that arrived since the last call, steps on x_p + the estimate and predicts the\n"
+           "/// estimator to the next sample with the thrust returned. EstimatorReset() the estimator and\n"
+           "/// Reset() the controller before the first call; `estimator_info` may be null.\n"
+           "[[nodiscard]] runtime::StepInfo StepWithReadings(const Reading* readings, int count, const StateVector& x_reference,\n"
+           "                                                 const PreviewMatrix& preview, EstimatorWorkspace& estimator,\n"
+           "                                                 Workspace& workspace, InputVector& thrust,\n"
+           "                                                 runtime::EstimatorInfo* estimator_info) noexcept;\n\n";
     return out;
   }
 
@@ -244,9 +265,16 @@ class Emitter {
       out += "  // The multi-rate estimator of [estimator] (holdfast/runtime/estimator.hpp).\n";
       out += "  static constexpr bool kHasEstimator = true;\n";
       out += "  static constexpr int kEstimatorMaxDelay = " + n + "::kEstimatorMaxDelay;\n";
+      out += "  static constexpr int kEstimatorStates = " + n + "::kEstimatorStates;  ///< kNumStates + kNumEstimated\n";
       out += "  using EstimatorModel = " + n + "::EstimatorModel;\n";
       out += "  using EstimatorWorkspace = " + n + "::EstimatorWorkspace;\n";
       out += "  static const EstimatorModel& estimator_model() noexcept { return " + n + "::estimator_model(); }\n";
+      out += "  using Reading = " + n + "::Reading;\n";
+      out += "  [[nodiscard]] static runtime::StepInfo StepWithReadings(const Reading* readings, int count, const StateVector& x_reference,\n"
+             "                                                        const PreviewMatrix& preview, EstimatorWorkspace& estimator,\n"
+             "                                                        Workspace& workspace, InputVector& thrust,\n"
+             "                                                        runtime::EstimatorInfo* estimator_info) noexcept {\n";
+      out += "    return " + n + "::StepWithReadings(readings, count, x_reference, preview, estimator, workspace, thrust, estimator_info);\n  }\n";
     }
     out += "};\n\n";
     return out;
@@ -333,8 +361,11 @@ class Emitter {
       Array(out, "kEstimatorInput", e.input, "Estimator prediction: B (input: thrust deviation from trim).");
       if (qp.num_previewed > 0) Array(out, "kEstimatorPreview", e.preview, "Estimator prediction: W_p (previewed channels).");
       Array(out, "kEstimatorAffine", e.affine.transpose(), "Estimator prediction: e (affine term).");
-      Array(out, "kEstimatorProcessNoise", e.process_noise, "Q = W diag(wrench_noise^2) W^T + diag(state_noise^2) ([estimator]).");
-      Array(out, "kEstimatorInitialVariance", e.initial_variance.transpose(), "diag P0 = initial_std^2 ([estimator]).");
+      Array(out, "kEstimatorProcessNoise", e.process_noise,
+            g_.offset_free ? "Q = blkdiag(W diag(wrench_noise^2) W^T + diag(state_noise^2), diag(disturbance_noise)) ([estimator], [offset_free])."
+                           : "Q = W diag(wrench_noise^2) W^T + diag(state_noise^2) ([estimator]).");
+      Array(out, "kEstimatorInitialVariance", e.initial_variance.transpose(),
+            g_.offset_free ? "diag P0 = [initial_std^2, 100 disturbance_noise] ([estimator], [offset_free])." : "diag P0 = initial_std^2 ([estimator]).");
       out += fmt::format("constexpr EstimatorModel kEstimatorModel{{kEstimatorState, kEstimatorInput, {}, kEstimatorAffine,\n"
                          "                                       kEstimatorProcessNoise, kEstimatorInitialVariance, {}}};\n\n",
                          qp.num_previewed > 0 ? "kEstimatorPreview" : "nullptr", Number(g_.spec.estimator_gate));
@@ -375,7 +406,14 @@ class Emitter {
            "                       Workspace& workspace, InputVector& thrust) noexcept {\n"
            "  return runtime::MpcStep(kProblem, x_measured, x_reference, preview, workspace, thrust);\n}\n\n";
     out += "void Reset(Workspace& workspace) noexcept { runtime::MpcReset(workspace); }\n\n";
-    if (g_.estimator) out += "const EstimatorModel& estimator_model() noexcept { return kEstimatorModel; }\n\n";
+    if (g_.estimator) {
+      out += "const EstimatorModel& estimator_model() noexcept { return kEstimatorModel; }\n\n";
+      out += "runtime::StepInfo StepWithReadings(const Reading* readings, int count, const StateVector& x_reference,\n"
+             "                                   const PreviewMatrix& preview, EstimatorWorkspace& estimator, Workspace& workspace,\n"
+             "                                   InputVector& thrust, runtime::EstimatorInfo* estimator_info) noexcept {\n"
+             "  return runtime::EstimatedStep(kProblem, kEstimatorModel, readings, count, x_reference, preview, estimator, workspace,\n"
+             "                                thrust, estimator_info);\n}\n\n";
+    }
     out += fmt::format("}}  // namespace {}\n\n", g_.spec.cpp_namespace);
     out += StepInstantiation();
     return out;

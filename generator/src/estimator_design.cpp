@@ -23,20 +23,39 @@ double ReferenceReadingStd(const std::string& unit) {
 }  // namespace
 
 EstimatorDesign DesignEstimator(const ControllerSpec& spec, const DiscreteModel& discrete, int num_vehicle_states,
-                                const std::vector<Signal>& states) {
+                                const std::vector<Signal>& states, const OffsetFreeDesign* offset_free) {
   if (!spec.estimator) throw std::invalid_argument("DesignEstimator(): the spec has no [estimator] table. Fix: add one");
-  const int nx = static_cast<int>(discrete.state.rows());
+  if (spec.offset_free != (offset_free != nullptr)) {
+    throw std::invalid_argument("DesignEstimator(): an offset-free spec needs its observer design (and only it). Fix: pass DesignOffsetFree()'s result");
+  }
+  const int ns = static_cast<int>(discrete.state.rows());
+  const int nd = offset_free != nullptr ? static_cast<int>(offset_free->channels.size()) : 0;
+  const int nx = ns + nd;
+  const int nu = static_cast<int>(discrete.input.cols());
   EstimatorDesign d;
-  d.state = discrete.state;
-  d.input = discrete.input;
-  d.preview.resize(nx, static_cast<int>(spec.previewed_channels.size()));
-  for (size_t c = 0; c < spec.previewed_channels.size(); ++c) d.preview.col(static_cast<int>(c)) = discrete.disturbance.col(spec.previewed_channels[c]);
-  d.affine = discrete.affine;
+  // [δx; d]: the disturbance states are a random walk entering through W_d.
+  d.state = Eigen::MatrixXd::Identity(nx, nx);
+  d.state.topLeftCorner(ns, ns) = discrete.state;
+  if (nd > 0) d.state.topRightCorner(ns, nd) = offset_free->disturbance_input;
+  d.input = Eigen::MatrixXd::Zero(nx, nu);
+  d.input.topRows(ns) = discrete.input;
+  d.preview = Eigen::MatrixXd::Zero(nx, static_cast<int>(spec.previewed_channels.size()));
+  for (size_t c = 0; c < spec.previewed_channels.size(); ++c) {
+    d.preview.col(static_cast<int>(c)).head(ns) = discrete.disturbance.col(spec.previewed_channels[c]);
+  }
+  d.affine = Eigen::VectorXd::Zero(nx);
+  d.affine.head(ns) = discrete.affine;
   const Eigen::VectorXd wrench_variance = spec.estimator_wrench_noise.array().square();
-  d.process_noise = discrete.disturbance * wrench_variance.asDiagonal() * discrete.disturbance.transpose();
-  d.process_noise.diagonal() += spec.estimator_state_noise.array().square().matrix();
+  d.process_noise = Eigen::MatrixXd::Zero(nx, nx);
+  d.process_noise.topLeftCorner(ns, ns) = discrete.disturbance * wrench_variance.asDiagonal() * discrete.disturbance.transpose();
+  d.process_noise.topLeftCorner(ns, ns).diagonal() += spec.estimator_state_noise.array().square().matrix();
+  if (nd > 0) d.process_noise.bottomRightCorner(nd, nd).diagonal() = spec.disturbance_noise;
   d.process_noise = (0.5 * (d.process_noise + d.process_noise.transpose())).eval();
-  d.initial_variance = spec.estimator_initial_std.array().square();
+  d.initial_variance = Eigen::VectorXd::Zero(nx);
+  d.initial_variance.head(ns) = spec.estimator_initial_std.array().square();
+  // A disturbance state starts as uncertain as 100 samples of its random walk (σ 10 N for the
+  // default disturbance_noise = 1 N²): the first readings, not the prior, set it.
+  if (nd > 0) d.initial_variance.tail(nd) = 100.0 * spec.disturbance_noise;
 
   // The steady state of the filter's Riccati recursion with every vehicle state read once per
   // sample at the reference noise: P⁻ ← A P Aᵀ + Q, P ← P⁻ − P⁻Cᵀ(C P⁻Cᵀ + R)⁻¹ C P⁻.

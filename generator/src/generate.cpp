@@ -101,7 +101,7 @@ GeneratedController Generate(const ControllerSpec& spec) {
   }
   if (spec.estimator) {
     const int vehicle_states = spec.thruster_time_constant > 0.0 ? g.model.num_states - g.model.num_inputs : g.model.num_states;
-    g.estimator = DesignEstimator(g.spec, g.discrete, vehicle_states, g.model.states);
+    g.estimator = DesignEstimator(g.spec, g.discrete, vehicle_states, g.model.states, g.offset_free ? &*g.offset_free : nullptr);
   }
 
   // Iteration caps the spec left out, and the float accuracy check (docs/spec.md, [solver]).

@@ -60,13 +60,15 @@ int Run(int argc, char** argv) {
     if (controller.estimator) {
       const auto& sd = controller.estimator->reference_posterior_std;
       std::string pose;
-      for (int i = 0; i < static_cast<int>(sd.size()); ++i) {
+      for (int i = 0; i < static_cast<int>(controller.model.states.size()); ++i) {
         const auto& state = controller.model.states[static_cast<size_t>(i)];
         if (state.unit == "m" || state.unit == "rad") pose += fmt::format(" {} {:.3g} {}", state.name, sd(i), state.unit);
       }
-      fmt::print("holdfast-generate: estimator on {} states, readings up to {} samples old ({:.3g} s); steady-state std with every "
+      const int disturbances = static_cast<int>(sd.size()) - qp.num_states;
+      fmt::print("holdfast-generate: estimator on {} states{}, readings up to {} samples old ({:.3g} s); steady-state std with every "
                  "vehicle state read each sample at the reference noise:{}\n",
-                 qp.num_states, s.estimator_max_delay, s.estimator_max_delay * s.sample_time, pose);
+                 qp.num_states, disturbances > 0 ? fmt::format(" and {} offset-free disturbance states", disturbances) : std::string(),
+                 s.estimator_max_delay, s.estimator_max_delay * s.sample_time, pose);
     }
     if (spec.scalar == holdfast::gen::ScalarType::kFloat) {
       fmt::print("holdfast-generate: float rounding floor about {:.3g} input units (tolerance {:.3g}){}\n",

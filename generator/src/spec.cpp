@@ -443,10 +443,6 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   // [estimator]
   if (const toml::table* est = r.Table("estimator", false)) {
     r.RejectUnknownKeys(*est, "estimator", {"wrench_noise", "state_noise", "initial_std", "max_delay", "gate"});
-    if (spec.offset_free) {
-      Fail(path, "[estimator]", "not available together with [offset_free] yet (the offset-free step runs its own observer on the state it is given)",
-           "drop one of the two tables");
-    }
     spec.estimator = true;
     auto sigmas = [&](const char* key, const std::vector<Signal>& signals, double fallback, bool zero_allowed, const char* fix) {
       const std::string field = fmt::format("[estimator].{}", key);

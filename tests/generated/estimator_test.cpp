@@ -2,9 +2,10 @@
 // time): the filter is consistent with its own model. The truth follows the emitted model with
 // process noise drawn from the emitted Q; multi-rate sensors read it (attitude and rates every
 // sample, depth every 2nd, velocities every 2nd with 20 % dropouts, a position fix every 5th
-// sample arriving 3 samples late); the controller closes the loop on x_p + x̂. Then every
-// vehicle state's normalised squared error e²/P must average to 1 (a filter whose Q, A, B or
-// latency handling were wrong would be over- or under-confident), and the loop must hold station.
+// sample arriving 3 samples late); the controller closes the loop through StepWithReadings() on
+// x_p + x̂ (and d̂, offset-free). Then every estimated state's normalised squared error e²/P must
+// average to 1 (a filter whose Q, A, B or latency handling were wrong would be over- or
+// under-confident), and the loop must hold station.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -21,7 +22,8 @@ namespace {
 template <typename D>
 void CheckConsistency() {
   using Scalar = typename D::Scalar;
-  constexpr int nx = D::kNumStates, nu = D::kNumInputs, np = D::kNumPreviewed;
+  // The estimator's states: the controller's, and its offset-free disturbance states if any.
+  constexpr int nx = D::kEstimatorStates, ns = D::kNumStates, nu = D::kNumInputs, np = D::kNumPreviewed;
   using Row = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const auto& m = D::estimator_model();
   auto load = [](const Scalar* data, int rows, int cols) {
@@ -50,7 +52,7 @@ void CheckConsistency() {
   typename D::Workspace controller;
   D::Reset(controller);
   const auto& p = D::problem();
-  const Eigen::Map<const Eigen::Matrix<Scalar, nx, 1>> x_p(p.operating_state);
+  const Eigen::Map<const Eigen::Matrix<Scalar, ns, 1>> x_p(p.operating_state);
   const Eigen::Map<const Eigen::Matrix<Scalar, nu, 1>> trim(p.trim_input);
 
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(nx);
@@ -61,7 +63,7 @@ void CheckConsistency() {
   };
   std::vector<Pending> pending;
   constexpr int kSamples = 20000, kBurnIn = 100;
-  std::vector<double> nees(D::kNumVehicleStates, 0.0);
+  std::vector<double> nees(nx, 0.0);
   double position_sq = 0.0, error_x_sq = 0.0;
   int fused = 0;
   for (int k = 0; k < kSamples; ++k) {
@@ -96,41 +98,46 @@ void CheckConsistency() {
     REQUIRE(info.status == holdfast::runtime::SolveStatus::kConverged);
     fused += info.fused;
     if (k >= kBurnIn) {
-      for (int i = 0; i < D::kNumVehicleStates; ++i) {
+      for (int i = 0; i < nx; ++i) {
         const double err = double(ws.estimate(i)) - truth(i);
         nees[static_cast<size_t>(i)] += err * err / double(ws.covariance(i, i));
       }
       error_x_sq += std::pow(double(ws.estimate(ix)) - truth(ix), 2);
       position_sq += truth(ix) * truth(ix);
     }
-    // The controller on x_p + x̂, the truth and the filter advanced with the applied input.
-    const typename D::StateVector x_hat = x_p + ws.estimate;
-    typename D::InputVector thrust;
-    const auto step = D::Step(x_hat, x_p, D::PreviewMatrix::Zero(), controller, thrust);
-    REQUIRE(step.status != holdfast::runtime::SolveStatus::kInvalidInput);
-    const Eigen::Matrix<Scalar, nu, 1> du = thrust - trim;
+    // The controller through the combined step (the readings are fused already: none passed),
+    // which steps on x_p + x̂ (and d̂) and predicts the filter with the thrust it returns and the
+    // preview's first column; the truth advances with the same input and disturbance.
     Eigen::Matrix<Scalar, np, 1> wk;
     for (int c = 0; c < np; ++c) wk(c) = Scalar(3.0 * std::sin(0.05 * k + c));
-    REQUIRE(holdfast::runtime::EstimatorPredict(m, du, wk, ws).status == holdfast::runtime::SolveStatus::kConverged);
+    typename D::PreviewMatrix preview;
+    for (int j = 0; j < D::kHorizon; ++j) preview.col(j) = wk;
+    typename D::InputVector thrust;
+    holdfast::runtime::EstimatorInfo predicted;
+    const auto step = D::StepWithReadings(nullptr, 0, x_p, preview, ws, controller, thrust, &predicted);
+    REQUIRE(step.status != holdfast::runtime::SolveStatus::kInvalidInput);
+    REQUIRE(predicted.status == holdfast::runtime::SolveStatus::kConverged);
+    const Eigen::Matrix<Scalar, nu, 1> du = thrust - trim;
     Eigen::VectorXd noise(nx);
     for (int i = 0; i < nx; ++i) noise(i) = normal(rng);
     truth = a * truth + b * du.template cast<double>() + w * wk.template cast<double>() + e + q_root * noise;
   }
   const double samples = kSamples - kBurnIn;
   std::string report;
-  for (int i = 0; i < D::kNumVehicleStates; ++i) report += std::string(" ") + D::kStateNames[i] + " " + std::to_string(nees[static_cast<size_t>(i)] / samples);
+  const auto name = [](int i) { return i < ns ? std::string(D::kStateNames[i]) : "d" + std::to_string(i - ns); };
+  for (int i = 0; i < nx; ++i) report += " " + name(i) + " " + std::to_string(nees[static_cast<size_t>(i)] / samples);
   MESSAGE(std::string(D::kName), ": mean e^2/P per state:", report, "; x error std ", std::sqrt(error_x_sq / samples), " m, rms x after ",
           kBurnIn, " samples ", std::sqrt(position_sq / samples), " m; ", fused, " readings fused");
   double pooled = 0.0;
-  for (int i = 0; i < D::kNumVehicleStates; ++i) {
+  for (int i = 0; i < nx; ++i) {
     // The mean of e²/P (a χ²(1) variable for a consistent filter) over 19 900 strongly
-    // correlated samples: per state within [0.6, 1.6] (seeds 7, 99, 2026, 12345 gave 0.78–1.26
-    // at this length); pooled over the vehicle states within [0.85, 1.15] (0.93–1.04). A filter
+    // correlated samples: per state within [0.75, 1.35] (seeds 7, 99, 2026, 12345 gave 0.78–1.26
+    // at this length); pooled over the estimated states within [0.93, 1.07] (0.93–1.04). A filter
     // whose Q were half or twice the truth's, or which fused the late fix at its arrival, leaves these.
-    CAPTURE(std::string(D::kStateNames[i]));
+    CAPTURE(name(i));
     CHECK(nees[static_cast<size_t>(i)] / samples > 0.75);
     CHECK(nees[static_cast<size_t>(i)] / samples < 1.35);
-    pooled += nees[static_cast<size_t>(i)] / samples / D::kNumVehicleStates;
+    pooled += nees[static_cast<size_t>(i)] / samples / nx;
   }
   MESSAGE(std::string(D::kName), ": pooled mean e^2/P ", pooled);
   CHECK(pooled > 0.93);

@@ -341,11 +341,6 @@ TEST_CASE("Spec error: [estimator] values out of range name the signal, the valu
   CheckMessage(GenerateError(kEstimator + "sensors = 1\n"), {"[estimator].sensors", "unknown"});
 }
 
-TEST_CASE("Spec error: [estimator] together with [offset_free] is refused (not yet available)") {
-  CheckMessage(GenerateError(kEstimator + "[offset_free]\nchannels = [\"w1\"]\n"),
-               {"[estimator]: not available together with [offset_free] yet", "Fix: drop one of the two tables"});
-}
-
 const std::string kOffsetFree = std::string(kValidSpec) + "[offset_free]\nchannels = [\"w1\", \"w3\"]\n";
 
 TEST_CASE("Spec: the offset-free base spec generates") { CHECK(GenerateError(kOffsetFree).empty()); }

@@ -14,6 +14,7 @@
 
 #include "holdfast/gen/discretize.hpp"
 #include "holdfast/gen/model_adapter.hpp"
+#include "holdfast/gen/offset_free.hpp"
 #include "holdfast/gen/spec.hpp"
 
 namespace holdfast::gen {
@@ -30,8 +31,11 @@ struct EstimatorDesign {
   Eigen::VectorXd reference_posterior_std;
 };
 
-/// Throws std::invalid_argument when the spec has no [estimator] table.
+/// Throws std::invalid_argument when the spec has no [estimator] table. With [offset_free]
+/// (`offset_free` its observer design, else null) the estimator's state is [δx; d]: A_e = [A W_d;
+/// 0 I], B_e = [B; 0], W_e = [W_p; 0], e_e = [e; 0], Q_e = blkdiag(Q, diag(disturbance_noise)),
+/// P₀ = blkdiag(diag(initial_std²), 100 diag(disturbance_noise)).
 EstimatorDesign DesignEstimator(const ControllerSpec& spec, const DiscreteModel& discrete, int num_vehicle_states,
-                                const std::vector<Signal>& states);
+                                const std::vector<Signal>& states, const OffsetFreeDesign* offset_free = nullptr);
 
 }  // namespace holdfast::gen
