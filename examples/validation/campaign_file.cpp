@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "campaign.hpp"
+#include "registry.hpp"
 #include "holdfast/gen/sha256.hpp"
 #include "toml_reader.hpp"
 
@@ -41,13 +42,18 @@ Campaign ParseCampaignText(const std::string& text, const std::string& path, con
     }
     c.scenario_data.back().duration = c.duration;  // the campaign's duration for every scenario
   }
-  const char* controllers_fix = "give the labels or names of controllers every scenario lists (e.g. mpc, mpc_offset_free, pilim)";
+  const char* controllers_fix =
+      "give the labels or names of controllers every scenario lists (e.g. mpc, mpc_offset_free, pilim), or of controllers "
+      "registered with the tool (holdfast-validate --list)";
   if (top->get("controllers") == nullptr) r.Fail("[campaign].controllers", "missing field", controllers_fix);
   c.controllers = r.Strings(*top->get("controllers"), "[campaign].controllers", controllers_fix);
   for (const std::string& name : c.controllers) {
     for (size_t i = 0; i < c.scenario_data.size(); ++i) {
       const auto& list = c.scenario_data[i].controllers;
-      if (std::none_of(list.begin(), list.end(), [&](const ScenarioController& k) { return k.name == name || k.label == name; })) {
+      const bool registered = std::any_of(RegisteredControllers().begin(), RegisteredControllers().end(),
+                                          [&](const RegisteredController& k) { return k.name == name; });
+      if (!registered && name != "pilim" && name != "open_loop" &&
+          std::none_of(list.begin(), list.end(), [&](const ScenarioController& k) { return k.name == name || k.label == name; })) {
         r.Fail("[campaign].controllers", fmt::format("scenario \"{}\" has no controller \"{}\"", c.scenarios[i], name), controllers_fix);
       }
     }

@@ -63,6 +63,8 @@ Faults DrawFaults(const FaultSpec& k, std::uint64_t seed, const std::vector<std:
       f.failed_thruster = static_cast<int>(it - thruster_names.begin());
     }
   }
+  f.failure_known = k.fail_thruster && k.failure_known;
+  f.sensors = k.sensors;
   f.measurement_delay = k.measurement_delay;
   f.noise_sigma = k.noise_sigma;
   f.noise_period = k.noise_period;
@@ -142,6 +144,11 @@ RunResult RunClosedLoop(const RunSpec& spec) {
   const RegisteredController& c = FindController(spec.Generated() ? spec.controller.name : spec.vehicle);
   if (spec.log_every < 1) throw std::invalid_argument("RunClosedLoop(): log_every must be positive. Fix: give --log-every >= 1");
   return c.run(spec, c);
+}
+
+std::vector<FailureCapacity> SingleFailureCapacity(const RunSpec& spec) {
+  const RegisteredController& c = FindController(spec.Generated() ? spec.controller.name : spec.vehicle);
+  return c.capacity(spec, c);
 }
 
 namespace detail {

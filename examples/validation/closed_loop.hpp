@@ -29,6 +29,8 @@ struct SampleRecord {
   double optimality = 0.0;     ///< certified bound on |U − U*| [N]
   double solve_us = 0.0;       ///< wall time of the controller step [µs]
   double solve_cpu_us = 0.0;   ///< CPU time of this thread in the step [µs] (immune to preemption)
+  int readings_fused = 0;      ///< controllers with an estimator: sensor readings fused in the step
+  int readings_rejected = 0;   ///< and rejected (too late for max_delay, gated, invalid)
   /// The step's arguments, for re-timing it (--bench): x, x_ref (kNumStates each), then the
   /// preview column by column. Kept only when the run asks for it (RunSpec::keep_step_inputs).
   std::vector<double> inputs;
@@ -45,10 +47,12 @@ struct Faults {
   std::array<double, 6> damping{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   double buoyancy = 1.0, righting = 1.0;
   int failed_thruster = -1;            ///< index of a thruster stuck at 0 N, −1: none
+  bool failure_known = false;          ///< generated controllers are told (their bounds on it are 0 N)
   double measurement_delay = 0.0;      ///< age of the measurement the controller gets [s]
   State noise_sigma = State::Zero();   ///< σ of the measurement noise per state (model units)
   double noise_period = 0.2;           ///< the noise is drawn every noise_period and held (a 5 Hz navigation solution)
-  std::uint64_t noise_seed = 0;        ///< seed of the noise sequence
+  std::uint64_t noise_seed = 0;        ///< seed of the noise sequence (and of the sensors')
+  std::vector<SensorSpec> sensors;     ///< simulated sensors (sensor.hpp); empty: the state is measured
 };
 
 /// The draws of a FaultSpec with a seed (the same for every controller: common random numbers).
@@ -102,6 +106,22 @@ struct RunResult {
   std::vector<SampleRecord> samples;
   RunMetrics metrics;
 };
+
+/// One single thruster failure against a scenario's static demand (docs/reliability.md §3, the
+/// capacity argument): to hold station at the reference the thrusters must produce
+/// τ(t) = T F_trim − w(t) (the restoring wrench at the operating point minus the disturbance,
+/// level); with thruster i at 0 N and the others within their bounds, the best they can do is
+/// min ‖T F − τ(t)‖. Where that residual is not zero, no controller can hold station.
+struct FailureCapacity {
+  std::string thruster;         ///< input name
+  double worst_residual = 0.0;  ///< max over the scenario (every 0.1 s) of the residual's largest entry [N, N m]
+  double worst_time = 0.0;      ///< where [s]
+  bool survivable = false;      ///< worst_residual ≤ kCapacityTolerance: statically possible (necessary, not sufficient)
+};
+inline constexpr double kCapacityTolerance = 1e-3;  ///< [N, N m]
+
+/// For each thruster of the run's vehicle (spec.vehicle, the scenario's plant).
+std::vector<FailureCapacity> SingleFailureCapacity(const RunSpec& spec);
 
 /// Simulates the run with the registered controllers (registry.hpp); rows reference `samples`
 /// (kept alive in the result). Throws std::invalid_argument naming the problem and the fix.

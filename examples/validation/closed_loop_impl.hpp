@@ -5,6 +5,8 @@
 /// step timing. Included by the registration sources CMake writes (registry.hpp), not by
 /// hand-written code; the plant side is compiled once in the library (vehicle_run.hpp).
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -15,12 +17,30 @@
 #include <fmt/format.h>
 
 #include "closed_loop.hpp"
+#include "holdfast/runtime/estimator.hpp"
 #include "holdfast/runtime/mpc_step.hpp"
 #include "registry.hpp"
+#include "sensor.hpp"
 #include "vehicle_run.hpp"
 
 namespace holdfast::validation {
 namespace detail {
+
+/// Whether generated controller D carries an estimator (spec [estimator]); Descriptors without
+/// one do not declare kHasEstimator.
+template <typename D, typename = void>
+struct HasEstimator : std::false_type {};
+template <typename D>
+struct HasEstimator<D, std::void_t<decltype(D::kHasEstimator)>> : std::bool_constant<D::kHasEstimator> {};
+
+template <typename D, bool = HasEstimator<D>::value>
+struct EstimatorOf {
+  struct Workspace {};
+};
+template <typename D>
+struct EstimatorOf<D, true> {
+  using Workspace = typename D::EstimatorWorkspace;
+};
 
 /// The generated controller D with the preview of eq. 4.1: at sample k it sees c·w((k + j) Ts)
 /// held over prediction step j, j = 0..N−1, on its previewed channels.
@@ -31,13 +51,33 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
   GeneratedController(const RunSpec& spec, const Thrust& initial, long pre_roll_samples)
       : scenario_(spec.scenario), certainty_(spec.certainty), keep_inputs_(spec.keep_step_inputs),
         steps_per_sample_(std::lround(D::kSampleTime / spec.scenario.plant_step)), pre_roll_samples_(pre_roll_samples),
-        workspace_(std::make_unique<typename D::Workspace>()), held_(initial) {
+        workspace_(std::make_unique<typename D::Workspace>()),
+        estimator_(std::make_unique<typename EstimatorOf<D>::Workspace>()), held_(initial) {
     D::Reset(*workspace_);
+    if (spec.faults.failure_known && spec.faults.failed_thruster >= 0) {
+      // The controller is told: that thruster's run-time bounds are 0 N (the QP redistributes).
+      const auto& p = D::problem();
+      typename D::InputVector lower = Eigen::Map<const typename D::InputVector>(p.input_lower);
+      typename D::InputVector upper = Eigen::Map<const typename D::InputVector>(p.input_upper);
+      lower(spec.faults.failed_thruster) = 0;
+      upper(spec.faults.failed_thruster) = 0;
+      if (runtime::MpcSetInputBounds(p, *workspace_, lower, upper) != runtime::SolveStatus::kConverged) {
+        throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: 0 N is outside the bounds of thruster {}; a known failure "
+                                                "cannot be declared. Fix: drop failure_known",
+                                                D::kName, D::kInputNames[spec.faults.failed_thruster]));
+      }
+    }
+    if constexpr (HasEstimator<D>::value) {
+      // The estimate starts at the operating point, with the spec's initial_std around it.
+      runtime::EstimatorReset(D::estimator_model(), D::EstimatorWorkspace::Vector::Zero(), *estimator_);
+    }
     const auto& p = D::problem();
     for (int i = 0; i < D::kNumInputs; ++i) trim_(i) = static_cast<double>(p.trim_input[i]);
   }
 
-  Thrust Compute(long step, double, const State& vehicle, const Thrust& delivered) override {
+  bool TakesReadings() const override { return HasEstimator<D>::value; }
+
+  Thrust Compute(long step, double, const State& vehicle, const Thrust& delivered, Sensor& sensor) override {
     if (step % steps_per_sample_ != 0) return held_;
     using Scalar = typename D::Scalar;
     // A thruster-aware controller measures the delivered thrust too (its state is [x; F]).
@@ -57,7 +97,16 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
     typename D::InputVector thrust = held_.template cast<Scalar>();
     const double cpu_start = ThreadCpuMicroseconds();
     const auto start = std::chrono::steady_clock::now();
-    const auto info = D::Step(x, reference, preview, *workspace_, thrust);
+    runtime::StepInfo info;
+    runtime::EstimatorInfo estimator_info;
+    if constexpr (HasEstimator<D>::value) {
+      const int count = ReadingsSince(step, sensor);
+      info = D::StepWithReadings(readings_.data(), count, reference, preview, *estimator_, *workspace_, thrust, &estimator_info);
+      const Eigen::Map<const typename D::StateVector> x_p(D::problem().operating_state);
+      x = x_p + estimator_->estimate.template head<D::kNumStates>();  // what the step ran on (the records, --bench)
+    } else {
+      info = D::Step(x, reference, preview, *workspace_, thrust);
+    }
     const auto stop = std::chrono::steady_clock::now();
     const double cpu_stop = ThreadCpuMicroseconds();
     held_ = thrust.template cast<double>();
@@ -72,6 +121,8 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
       r.optimality = info.optimality;
       r.solve_us = std::chrono::duration<double, std::micro>(stop - start).count();
       r.solve_cpu_us = cpu_stop - cpu_start;
+      r.readings_fused = estimator_info.fused;
+      r.readings_rejected = estimator_info.rejected_invalid + estimator_info.rejected_late + estimator_info.rejected_gate;
       if (info.status != runtime::SolveStatus::kInvalidInput) {
         const auto& w = *workspace_;
         for (int i = 0; i < D::kNumDecisionVariables; ++i) {
@@ -95,12 +146,43 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
   const std::vector<SampleRecord>& samples() const override { return samples_; }
 
  private:
+  /// The readings that arrived since the last sample, each state's newest one, as the
+  /// estimator's deviations from x_p with their age in samples; returns their count. A sensor
+  /// faster than the controller (an IMU at 50 Hz) is decimated to the controller's rate: the
+  /// filter has one slot per sample, and an average over the interval would stand for the state
+  /// half an interval ago with a variance σ²/n that hides that lag (measured: worse).
+  int ReadingsSince(long step, Sensor& sensor) {
+    using Scalar = typename D::Scalar;
+    const auto& p = D::problem();
+    const std::vector<SensorReading> arrived = sensor.TakeReadings();
+    int newest[12];
+    for (int& k : newest) k = -1;
+    for (int k = 0; k < static_cast<int>(arrived.size()); ++k) {
+      const SensorReading& r = arrived[static_cast<size_t>(k)];
+      if (newest[r.state] < 0 || arrived[static_cast<size_t>(newest[r.state])].taken_step <= r.taken_step) newest[r.state] = k;
+    }
+    readings_.clear();
+    for (int i = 0; i < 12; ++i) {
+      if (newest[i] < 0) continue;
+      const SensorReading& r = arrived[static_cast<size_t>(newest[i])];
+      runtime::Reading<Scalar> out;
+      out.state_index = i;
+      out.value = static_cast<Scalar>(r.value - static_cast<double>(p.operating_state[i]));
+      out.variance = static_cast<Scalar>(r.variance);
+      out.age = static_cast<int>(std::lround(static_cast<double>(step - r.taken_step) / static_cast<double>(steps_per_sample_)));
+      readings_.push_back(out);
+    }
+    return static_cast<int>(readings_.size());
+  }
+
   const Scenario& scenario_;
   double certainty_;
   bool keep_inputs_;
   long steps_per_sample_;
   long pre_roll_samples_;
   std::unique_ptr<typename D::Workspace> workspace_;
+  std::unique_ptr<typename EstimatorOf<D>::Workspace> estimator_;
+  std::vector<runtime::Reading<typename D::Scalar>> readings_;
   Thrust held_;
   Thrust trim_;
   std::vector<SampleRecord> samples_;
@@ -112,6 +194,23 @@ std::unique_ptr<LoopController<D::kNumInputs>> MakeGenerated(const RunSpec& spec
   return std::make_unique<GeneratedController<D>>(spec, initial, pre_roll_samples);
 }
 
+/// What the plant side needs of controller D: name, spec, sample time, trim and bounds.
+template <typename D>
+VehicleController<D::kNumInputs> VehicleOf(const RegisteredController& self) {
+  VehicleController<D::kNumInputs> c;
+  c.name = D::kName;
+  c.spec_path = self.spec_path;
+  c.sample_time = D::kSampleTime;
+  const auto& p = D::problem();
+  for (int i = 0; i < D::kNumInputs; ++i) {
+    c.trim(i) = static_cast<double>(p.trim_input[i]);
+    c.lower(i) = static_cast<double>(p.input_lower[i]);
+    c.upper(i) = static_cast<double>(p.input_upper[i]);
+    c.input_names.emplace_back(D::kInputNames[i]);
+  }
+  return c;
+}
+
 /// Controller D's run: its vehicle's plant (the library's RunVehicle) with D in the loop.
 template <typename D>
 RunResult Run(const RunSpec& spec, const RegisteredController& self) {
@@ -121,19 +220,22 @@ RunResult Run(const RunSpec& spec, const RegisteredController& self) {
                                             "thrusters (models/registry.hpp). Fix: validate a 6- or 8-thruster controller",
                                             D::kName, Nu));
   } else {
-    VehicleController<Nu> c;
-    c.name = D::kName;
-    c.spec_path = self.spec_path;
-    c.sample_time = D::kSampleTime;
-    const auto& p = D::problem();
-    for (int i = 0; i < Nu; ++i) {
-      c.trim(i) = static_cast<double>(p.trim_input[i]);
-      c.lower(i) = static_cast<double>(p.input_lower[i]);
-      c.upper(i) = static_cast<double>(p.input_upper[i]);
-      c.input_names.emplace_back(D::kInputNames[i]);
-    }
+    VehicleController<Nu> c = VehicleOf<D>(self);
     c.make = &MakeGenerated<D>;
     return RunVehicle<Nu>(spec, c);
+  }
+}
+
+/// Controller D's vehicle against single thruster failures (SingleFailureCapacity()).
+template <typename D>
+std::vector<FailureCapacity> Capacity(const RunSpec& spec, const RegisteredController& self) {
+  constexpr int Nu = D::kNumInputs;
+  if constexpr (Nu != 6 && Nu != 8) {
+    throw std::invalid_argument(fmt::format("SingleFailureCapacity(): {} has {} inputs; the closed loop simulates vehicles with 6 or 8 "
+                                            "thrusters. Fix: use a 6- or 8-thruster controller",
+                                            D::kName, Nu));
+  } else {
+    return CapacityOfVehicle<Nu>(spec, VehicleOf<D>(self));
   }
 }
 
@@ -159,6 +261,7 @@ RegisteredController MakeRegisteredController(const char* spec_path) {
   for (int i = 0; i < D::kNumInputs; ++i) c.input_names.emplace_back(D::kInputNames[i]);
   c.run = &detail::Run<D>;
   c.bench = &detail::Bench<D>;
+  c.capacity = &detail::Capacity<D>;
   return c;
 }
 

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <fmt/format.h>
 
@@ -46,7 +47,7 @@ class HeldThrust final : public LoopController<Nu> {
  public:
   using Thrust = typename LoopController<Nu>::Thrust;
   explicit HeldThrust(const Thrust& thrust) : thrust_(thrust) {}
-  Thrust Compute(long, double, const State&, const Thrust&) override { return thrust_; }
+  Thrust Compute(long, double, const State&, const Thrust&, Sensor&) override { return thrust_; }
 
  private:
   Thrust thrust_;
@@ -72,7 +73,7 @@ class Pilim final : public LoopController<Nu> {
     for (int i = 0; i < 6; ++i) integral_(i) = gains_.velocity_i(i) > 0.0 ? force(i) / gains_.velocity_i(i) : 0.0;
   }
 
-  Thrust Compute(long, double, const State& x, const Thrust&) override {
+  Thrust Compute(long, double, const State& x, const Thrust&, Sensor&) override {
     using std::cos;
     using std::sin;
     const double phi = x(9), theta = x(10), psi = x(11);
@@ -205,6 +206,7 @@ void Simulate(const RunSpec& spec, const typename PlantKind::Plant& plant_model,
     if (thrust) m.max_abs_thrust_n = std::max(m.max_abs_thrust_n, thrust->cwiseAbs().maxCoeff());
   };
   Sensor sensor(spec.faults, s.plant_step);
+  sensor.KeepReadings(controller.TakesReadings());
   Thrust at_zero = initial_thrust;  // the command at t = 0 − (the end of the pre-roll)
   for (long i = -pre_roll; i <= steps; ++i) {
     const double t = static_cast<double>(i) * s.plant_step;
@@ -217,7 +219,8 @@ void Simulate(const RunSpec& spec, const typename PlantKind::Plant& plant_model,
       break;
     }
     const Thrust last = history.empty() ? at_zero : history.back();
-    const Thrust thrust = controller.Compute(i + pre_roll, t, sensor.Measure(i + pre_roll, vehicle), PlantKind::Delivered(x, last));
+    const State measured = sensor.Measure(i + pre_roll, vehicle);
+    const Thrust thrust = controller.Compute(i + pre_roll, t, measured, PlantKind::Delivered(x, last), sensor);
     tilt(vehicle);
     Thrust applied = thrust;
     if (spec.faults.failed_thruster >= 0) applied(spec.faults.failed_thruster) = 0.0;  // stuck at 0 N
@@ -328,43 +331,100 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
   return result;
 }
 
+/// Bounded least squares min ½‖T F − τ‖² over lower ≤ F ≤ upper by accelerated projected
+/// gradient (FISTA, step 1/λ_max(TᵀT)), from `start`; stops when an iteration moves F by less
+/// than 1e-12 of the box or after 20 000 iterations.
+template <int Nu>
+Eigen::Matrix<double, Nu, 1> BoundedLeastSquares(const Eigen::Matrix<double, 6, Nu>& T, const Vector6& tau,
+                                                 const Eigen::Matrix<double, Nu, 1>& lower, const Eigen::Matrix<double, Nu, 1>& upper,
+                                                 Eigen::Matrix<double, Nu, 1> start) {
+  using Thrust = Eigen::Matrix<double, Nu, 1>;
+  const Eigen::Matrix<double, Nu, Nu> gram = T.transpose() * T;
+  const double lipschitz = std::max(1e-12, Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Nu, Nu>>(gram).eigenvalues().maxCoeff());
+  const Thrust linear = T.transpose() * tau;
+  const double scale = std::max(1.0, (upper - lower).cwiseAbs().maxCoeff());
+  Thrust x = start.cwiseMax(lower).cwiseMin(upper), y = x;
+  double momentum = 1.0;
+  for (int k = 0; k < 20000; ++k) {
+    const Thrust next = (y - (gram * y - linear) / lipschitz).cwiseMax(lower).cwiseMin(upper);
+    const double next_momentum = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * momentum * momentum));
+    y = next + ((momentum - 1.0) / next_momentum) * (next - x);
+    const double step = (next - x).cwiseAbs().maxCoeff();
+    x = next;
+    momentum = next_momentum;
+    if (step <= 1e-12 * scale) break;
+  }
+  return x;
+}
+
+/// SingleFailureCapacity() on `model`: the demand τ(t) = T F_trim − w(t) every 0.1 s.
+template <int Nu, typename Model>
+std::vector<FailureCapacity> CapacityOnModel(const RunSpec& spec, const Model& model, const VehicleController<Nu>& c) {
+  using Thrust = Eigen::Matrix<double, Nu, 1>;
+  const Eigen::Matrix<double, 6, Nu> T = model.Allocation();
+  const Vector6 hold = T * c.trim;
+  std::vector<FailureCapacity> report;
+  const long samples = std::lround(spec.scenario.duration / 0.1);
+  for (int failed = 0; failed < Nu; ++failed) {
+    FailureCapacity r;
+    r.thruster = c.input_names[static_cast<size_t>(failed)];
+    Thrust lower = c.lower, upper = c.upper;
+    lower(failed) = 0.0;
+    upper(failed) = 0.0;
+    Thrust u = c.trim;
+    for (long k = 0; k <= samples; ++k) {
+      const double t = static_cast<double>(k) * 0.1;
+      const Vector6 tau = hold - spec.scenario.Disturbance(t);
+      u = BoundedLeastSquares<Nu>(T, tau, lower, upper, u);
+      const double residual = (T * u - tau).cwiseAbs().maxCoeff();
+      if (residual > r.worst_residual) {
+        r.worst_residual = residual;
+        r.worst_time = t;
+      }
+    }
+    r.survivable = r.worst_residual <= kCapacityTolerance;
+    report.push_back(r);
+  }
+  return report;
+}
+
 }  // namespace plant
 
-template <int Nu>
-RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
+/// Calls f(model) with the plant of `c`'s vehicle for `spec`: its spec's model (koch2017 or a
+/// registered vehicle) or the scenario's [plant].vehicle file, scaled and perturbed.
+template <typename Result, int Nu, typename F>
+Result WithPlant(const RunSpec& spec, const VehicleController<Nu>& c, F&& f) {
   using namespace plant;
   const gen::ControllerSpec controller_spec = gen::ParseSpecFile(c.spec_path);
   std::string vehicle_file = spec.scenario.plant_vehicle;
   std::string model_name = controller_spec.model_name;
   if (vehicle_file.empty() && model_name == "fossen") vehicle_file = controller_spec.vehicle_file;
-  if (!vehicle_file.empty()) {
-    return RunOnModel<Nu>(spec, models::FossenModel<Nu>(Perturbed<Nu>(gen::LoadVehicleFile<Nu>(vehicle_file), spec)), c);
-  }
+  if (!vehicle_file.empty()) return f(models::FossenModel<Nu>(Perturbed<Nu>(gen::LoadVehicleFile<Nu>(vehicle_file), spec)));
   if (model_name == "koch2017") {
     if constexpr (Nu == 6) {
       models::Koch2017Perturbation perturbation;
-      const Faults& f = spec.faults;
+      const Faults& faults = spec.faults;
       const PlantScaling& k = spec.scenario.plant_scaling;
-      if (f.perturbed || k.Any()) {
-        std::array<double, 6> added = f.perturbed ? f.added_mass : std::array<double, 6>{1, 1, 1, 1, 1, 1};
+      if (faults.perturbed || k.Any()) {
+        std::array<double, 6> added = faults.perturbed ? faults.added_mass : std::array<double, 6>{1, 1, 1, 1, 1, 1};
         for (double& a : added) a *= k.added_mass;
-        perturbation.inertia = models::Koch2017Perturbation::InertiaFactors((f.perturbed ? f.mass : 1.0) * k.mass, added);
-        for (int i = 0; i < 6; ++i) perturbation.damping[static_cast<size_t>(i)] = (f.perturbed ? f.damping[static_cast<size_t>(i)] : 1.0) * k.damping;
-        perturbation.buoyancy = (f.perturbed ? f.buoyancy : 1.0) * k.buoyancy;
-        perturbation.righting = f.perturbed ? f.righting : 1.0;
+        perturbation.inertia = models::Koch2017Perturbation::InertiaFactors((faults.perturbed ? faults.mass : 1.0) * k.mass, added);
+        for (int i = 0; i < 6; ++i) {
+          perturbation.damping[static_cast<size_t>(i)] = (faults.perturbed ? faults.damping[static_cast<size_t>(i)] : 1.0) * k.damping;
+        }
+        perturbation.buoyancy = (faults.perturbed ? faults.buoyancy : 1.0) * k.buoyancy;
+        perturbation.righting = faults.perturbed ? faults.righting : 1.0;
       }
-      return RunOnModel<Nu>(spec, models::Koch2017{perturbation}, c);
+      return f(models::Koch2017{perturbation});
     }
   }
-  std::optional<RunResult> result;
+  std::optional<Result> result;
   const auto load = [](const char* relative_path, auto size) {
     return gen::LoadVehicleFile<decltype(size)::value>(gen::RegisteredVehiclePath(relative_path));
   };
   models::VisitModel(model_name, [&](const auto& m) {
     using M = std::decay_t<decltype(m)>;
-    if constexpr (std::is_same_v<M, models::FossenModel<Nu>>) {
-      result = RunOnModel<Nu>(spec, models::FossenModel<Nu>(Perturbed<Nu>(m.parameters(), spec)), c);
-    }
+    if constexpr (std::is_same_v<M, models::FossenModel<Nu>>) result = f(models::FossenModel<Nu>(Perturbed<Nu>(m.parameters(), spec)));
   }, load);
   if (!result) {
     throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: model \"{}\" of spec {} has no {}-thruster plant here. Fix: give "
@@ -372,6 +432,16 @@ RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
                                             c.name, model_name, c.spec_path, Nu, Nu));
   }
   return std::move(*result);
+}
+
+template <int Nu>
+RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
+  return WithPlant<RunResult, Nu>(spec, c, [&](const auto& model) { return plant::RunOnModel<Nu>(spec, model, c); });
+}
+
+template <int Nu>
+std::vector<FailureCapacity> CapacityOfVehicle(const RunSpec& spec, const VehicleController<Nu>& c) {
+  return WithPlant<std::vector<FailureCapacity>, Nu>(spec, c, [&](const auto& model) { return plant::CapacityOnModel<Nu>(spec, model, c); });
 }
 
 }  // namespace holdfast::validation::detail

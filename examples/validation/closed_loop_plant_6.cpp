@@ -12,5 +12,6 @@ double ThreadCpuMicroseconds() {
 }
 
 template RunResult RunVehicle<6>(const RunSpec&, const VehicleController<6>&);
+template std::vector<FailureCapacity> CapacityOfVehicle<6>(const RunSpec&, const VehicleController<6>&);
 
 }  // namespace holdfast::validation::detail

@@ -6,5 +6,6 @@
 namespace holdfast::validation::detail {
 
 template RunResult RunVehicle<8>(const RunSpec&, const VehicleController<8>&);
+template std::vector<FailureCapacity> CapacityOfVehicle<8>(const RunSpec&, const VehicleController<8>&);
 
 }  // namespace holdfast::validation::detail

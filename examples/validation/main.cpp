@@ -194,6 +194,10 @@ int Run(int argc, char** argv) {
   app.add_option("--bench", bench, "then time each generated controller's Step on its runs' samples, N timings per step")
       ->expected(0, 1)->default_str("50")->check(CLI::Range(1, 100000));
   app.add_flag("--list", list, "list the registered generated controllers and exit");
+  bool capacity = false;
+  app.add_flag("--capacity", capacity,
+               "instead of running: for each scenario, which single thruster failures leave its static demand out of reach "
+               "(docs/reliability.md, capacity argument)");
   std::string target_vectors;
   int target_steps = 100;
   app.add_option("--target-vectors", target_vectors,
@@ -232,6 +236,22 @@ int Run(int argc, char** argv) {
   if (thesis_only) {
     if (app.count("--scenario") > 0) throw std::invalid_argument("--thesis-only: also --scenario given. Fix: use one of them");
     scenarios = {"pitch", "surge"};
+  }
+
+  if (capacity) {
+    for (const std::string& name : scenarios) {
+      const Scenario scenario = ParseScenarioFile(ResolveScenarioPath(name, HOLDFAST_SCENARIOS_DIR));
+      const std::vector<RunSpec> runs = ScenarioRuns(scenario, controllers, log_every);
+      const auto it = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.Generated(); });
+      const RunSpec& spec = it != runs.end() ? *it : runs.front();
+      fmt::print("{} (vehicle of {}): one thruster at 0 N, the others within their bounds, against tau(t) = T F_trim - w(t):\n",
+                 scenario.name, spec.Generated() ? spec.controller.name : spec.vehicle);
+      for (const FailureCapacity& f : SingleFailureCapacity(spec)) {
+        fmt::print("  {:<6} worst residual {:10.4g} (N, N m) at t = {:5.1f} s  {}\n", f.thruster, f.worst_residual, f.worst_time,
+                   f.survivable ? "survivable (statically)" : "NOT survivable: no controller can hold station");
+      }
+    }
+    return 0;
   }
 
   std::vector<RunSpec> specs;

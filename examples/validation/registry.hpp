@@ -35,6 +35,8 @@ struct RegisteredController {
   RunResult (*run)(const RunSpec& spec, const RegisteredController& self) = nullptr;
   /// Times Step on the recorded samples of a run of this controller (RunResult::samples).
   BenchFigures (*bench)(const RunResult& run, int repetitions) = nullptr;
+  /// SingleFailureCapacity() on this controller's vehicle.
+  std::vector<FailureCapacity> (*capacity)(const RunSpec& spec, const RegisteredController& self) = nullptr;
 };
 
 /// Defined by the registration sources CMake writes for the tool (holdfast_add_validation_tool).

@@ -44,6 +44,26 @@ struct DisturbancePiece {
   Vector6 At(double t, const Eigen::Vector3d& gravity_body) const;
 };
 
+/// One simulated navigation sensor (docs/scenarios.md, "Sensors"): every 1/rate_hz seconds it
+/// reads `states` (indices into the vehicle state [u v w p q r x y z φ θ ψ]) with Gaussian noise
+/// of σ `sigma` per state; each reading arrives latency_s later, or is lost with probability
+/// `dropout` (all its states at once, e.g. a DVL losing bottom lock).
+struct SensorSpec {
+  std::string name;          ///< imu, depth, dvl or fix
+  std::vector<int> states;
+  std::vector<double> sigma; ///< per state, model units (m, rad, m/s, rad/s)
+  double rate_hz = 1.0;
+  double latency_s = 0.0;
+  double dropout = 0.0;
+};
+
+/// The sensor with its defaults (research/domain.md §3.3, a BlueROV2-class vehicle): imu
+/// (φ θ ψ 0.5°, p q r 0.002 rad/s, 100 Hz), depth (z 0.02 m, 10 Hz), dvl (u v w 0.02 m/s, 5 Hz,
+/// 10 % dropouts), fix (x y 0.02 m, 1 Hz, 0.4 s late: a visual or short-range acoustic fix).
+SensorSpec DefaultSensor(const std::string& name);
+/// The four default sensors, in that order.
+std::vector<SensorSpec> DefaultSensors();
+
 /// Faults and draws (docs/reliability.md §3): the keys of a campaign case, also in a scenario.
 struct FaultSpec {
   std::string name;               ///< campaign case name ("" in a scenario)
@@ -53,11 +73,16 @@ struct FaultSpec {
   bool fail_thruster = false;     ///< one thruster stuck at 0 N
   std::string failed_thruster_name;  ///< its input name (e.g. "F3"); "" with fail_thruster: drawn per run
   int failed_thruster = -1;       ///< its index, set when the run knows the vehicle; −1: none (or drawn)
-  double measurement_delay = 0.0; ///< [s]
+  bool failure_known = false;     ///< the controller is told which thruster failed (run-time bounds)
+  double measurement_delay = 0.0; ///< [s]; with sensors: added to every sensor's latency
+  /// Simulated navigation sensors; empty: the controllers measure the state (with noise_sigma,
+  /// noise_period and measurement_delay).
+  std::vector<SensorSpec> sensors;
   std::uint64_t seed = 1;         ///< of the draws of a single run (a campaign derives its own)
 
   bool Any() const {
-    return parameter_spread > 0.0 || noise_sigma.cwiseAbs().maxCoeff() > 0.0 || fail_thruster || measurement_delay > 0.0;
+    return parameter_spread > 0.0 || noise_sigma.cwiseAbs().maxCoeff() > 0.0 || fail_thruster || measurement_delay > 0.0 ||
+           !sensors.empty();
   }
 };
 

@@ -147,11 +147,63 @@ DisturbancePiece ReadPiece(const Reader& r, const toml::table& table, const std:
   return p;
 }
 
+/// A whole number of plant milliseconds, for sensor periods and latencies.
+bool WholeMilliseconds(double t) { return std::abs(t * 1000.0 - std::round(t * 1000.0)) <= 1e-6; }
+
+/// `sensors = "default"` or a table of sensors (imu, depth, dvl, fix), each a table of the keys
+/// that differ from its defaults (DefaultSensor()).
+std::vector<SensorSpec> ReadSensors(const Reader& r, const toml::node& node, const std::string& field) {
+  const char* form = "write sensors = \"default\", or a table such as sensors = { imu = {}, dvl = { dropout = 0.2 }, fix = { sigma_m = 0.1 } }";
+  if (const auto* word = node.as_string()) {
+    if (word->get() != "default") r.Fail(field, fmt::format("unknown sensor set \"{}\"", word->get()), form);
+    return DefaultSensors();
+  }
+  const toml::table* table = node.as_table();
+  if (table == nullptr) r.Fail(field, "expected \"default\" or a table", form);
+  r.RejectUnknown(*table, field, {"imu", "depth", "dvl", "fix"});
+  std::vector<SensorSpec> sensors;
+  for (const char* name : {"imu", "depth", "dvl", "fix"}) {
+    const toml::node* entry = table->get(name);
+    if (entry == nullptr) continue;
+    const std::string where = fmt::format("{}.{}", field, name);
+    const toml::table* keys = entry->as_table();
+    if (keys == nullptr) r.Fail(where, "expected a table (empty for the defaults)", form);
+    SensorSpec sensor = DefaultSensor(name);
+    const std::string n = name;
+    if (n == "imu") {
+      r.RejectUnknown(*keys, where, {"angle_deg", "rate_radps", "rate_hz", "latency_s", "dropout"});
+      const double angle = r.Number(*keys, where, "angle_deg", sensor.sigma[0] / kDegree, 1e-6, 90.0, "give the attitude σ in degrees, > 0");
+      const double rate = r.Number(*keys, where, "rate_radps", sensor.sigma[3], 1e-9, 10.0, "give the angular rate σ in rad/s, > 0");
+      sensor.sigma = {angle * kDegree, angle * kDegree, angle * kDegree, rate, rate, rate};
+    } else {
+      const char* key = n == "dvl" ? "sigma_mps" : "sigma_m";
+      r.RejectUnknown(*keys, where, {key, "rate_hz", "latency_s", "dropout"});
+      const double sigma = r.Number(*keys, where, key, sensor.sigma[0], 1e-9, 100.0,
+                                    n == "dvl" ? "give the velocity σ in m/s, > 0" : "give the position σ in m, > 0");
+      std::fill(sensor.sigma.begin(), sensor.sigma.end(), sigma);
+    }
+    sensor.rate_hz = r.Number(*keys, where, "rate_hz", sensor.rate_hz, 0.01, 1000.0, "give the reading rate in Hz, at most 1000 (the plant step)");
+    sensor.latency_s = r.Number(*keys, where, "latency_s", sensor.latency_s, 0.0, 10.0, "give the latency in seconds, 0 to 10");
+    sensor.dropout = r.Number(*keys, where, "dropout", sensor.dropout, 0.0, 0.99, "give the probability a reading is lost, 0 to 0.99");
+    if (!WholeMilliseconds(1.0 / sensor.rate_hz)) {
+      r.Fail(where + ".rate_hz", fmt::format("the period 1/{} s is not a whole number of 1 ms plant steps", sensor.rate_hz),
+             "use a rate whose period is whole milliseconds, e.g. 50, 10, 5 or 1 Hz");
+    }
+    if (!WholeMilliseconds(sensor.latency_s)) {
+      r.Fail(where + ".latency_s", fmt::format("{} s is not a multiple of the 1 ms plant step", sensor.latency_s), "round it to whole milliseconds");
+    }
+    sensors.push_back(sensor);
+  }
+  if (sensors.empty()) r.Fail(field, "no sensor listed", form);
+  return sensors;
+}
+
 }  // namespace
 
 FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::string& where,
                         std::initializer_list<std::string_view> extra) {
-  std::vector<std::string_view> allowed{"parameter_spread", "noise", "noise_period", "failed_thruster", "measurement_delay"};
+  std::vector<std::string_view> allowed{"parameter_spread", "noise",  "noise_period",      "failed_thruster",
+                                        "failure_known",    "sensors", "measurement_delay"};
   allowed.insert(allowed.end(), extra.begin(), extra.end());
   for (const auto& [key, node] : table) {
     if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
@@ -181,6 +233,21 @@ FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::st
     if (name != "random") {
       if (name.empty()) r.Fail(where + ".failed_thruster", "empty name", "use \"random\" or a thruster (input) name of the vehicle, e.g. F1");
       k.failed_thruster_name = name;
+    }
+  }
+  if (table.get("failure_known") != nullptr) {
+    const toml::node* node = table.get("failure_known");
+    if (!node->is_boolean()) r.Fail(where + ".failure_known", "expected true or false", "write failure_known = true");
+    k.failure_known = *node->value<bool>();
+    if (k.failure_known && !k.fail_thruster) {
+      r.Fail(where + ".failure_known", "no failed thruster to know of", "add failed_thruster = \"random\" (or a name), or drop failure_known");
+    }
+  }
+  if (const toml::node* node = table.get("sensors")) {
+    k.sensors = ReadSensors(r, *node, where + ".sensors");
+    if (table.get("noise") != nullptr || table.get("noise_period") != nullptr) {
+      r.Fail(where + ".noise", "the measured-state noise does not apply with sensors (each sensor has its own σ)",
+             "drop noise and noise_period, or drop sensors");
     }
   }
   k.measurement_delay = r.Number(table, where, "measurement_delay", 0.0, 0.0, 10.0,

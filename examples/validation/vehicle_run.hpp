@@ -14,6 +14,10 @@
 
 #include "closed_loop.hpp"
 
+namespace holdfast::validation {
+class Sensor;
+}
+
 namespace holdfast::validation::detail {
 
 template <int Nu>
@@ -22,8 +26,12 @@ class LoopController {
   using Thrust = Eigen::Matrix<double, Nu, 1>;
   virtual ~LoopController() = default;
   /// Thrust to apply from plant step `step` (counted from the start of the pre-roll) at scenario
-  /// time t, with the measured vehicle state and the thrust the thrusters deliver now.
-  virtual Thrust Compute(long step, double t, const State& measured, const Thrust& delivered) = 0;
+  /// time t, with the measured vehicle state (a navigation solution when the run simulates
+  /// sensors), the thrust the thrusters deliver now and the sensors (whose readings a controller
+  /// with an estimator takes itself).
+  virtual Thrust Compute(long step, double t, const State& measured, const Thrust& delivered, Sensor& sensor) = 0;
+  /// Whether Compute() takes the sensors' readings (Sensor::TakeReadings()).
+  virtual bool TakesReadings() const { return false; }
   virtual const std::vector<SampleRecord>& samples() const { return no_samples_; }
 
  private:
@@ -48,6 +56,13 @@ template <int Nu>
 RunResult RunVehicle(const RunSpec& spec, const VehicleController<Nu>& c);
 extern template RunResult RunVehicle<6>(const RunSpec&, const VehicleController<6>&);
 extern template RunResult RunVehicle<8>(const RunSpec&, const VehicleController<8>&);
+
+/// SingleFailureCapacity() on the plant of `c`'s vehicle (nominal parameters, the scenario's
+/// plant file and scaling).
+template <int Nu>
+std::vector<FailureCapacity> CapacityOfVehicle(const RunSpec& spec, const VehicleController<Nu>& c);
+extern template std::vector<FailureCapacity> CapacityOfVehicle<6>(const RunSpec&, const VehicleController<6>&);
+extern template std::vector<FailureCapacity> CapacityOfVehicle<8>(const RunSpec&, const VehicleController<8>&);
 
 /// CPU time of the calling thread [µs] (POSIX): a step's cost without the time it was preempted.
 double ThreadCpuMicroseconds();
