@@ -82,6 +82,34 @@ TEST_CASE("Estimator design: the controller's discrete model, Q and P0 from the 
   CHECK(source.find("kEstimatorProcessNoise, kEstimatorInitialVariance, 5.0};") != std::string::npos);
 }
 
+TEST_CASE("Estimator design with [offset_free]: the state is [x, d], d a random walk entering through the observer's W_d") {
+  const std::string spec = std::string(kSpec) + "[offset_free]\nchannels = [\"w1\", \"w3\"]\ndisturbance_noise = [0.5, 2.0]\n";
+  const GeneratedController g = Generate(ParseSpecText(spec, "estimated.toml"));
+  REQUIRE(g.estimator.has_value());
+  REQUIRE(g.offset_free.has_value());
+  const EstimatorDesign& e = *g.estimator;
+  const int ns = 12, nd = 2;
+  REQUIRE(e.state.rows() == ns + nd);
+  CHECK(e.state.topLeftCorner(ns, ns) == g.discrete.state);
+  CHECK(e.state.topRightCorner(ns, nd) == g.offset_free->disturbance_input);
+  CHECK(e.state.bottomLeftCorner(nd, ns) == Eigen::MatrixXd::Zero(nd, ns));
+  CHECK(e.state.bottomRightCorner(nd, nd) == Eigen::MatrixXd::Identity(nd, nd));
+  CHECK(e.input.topRows(ns) == g.discrete.input);
+  CHECK(e.input.bottomRows(nd) == Eigen::MatrixXd::Zero(nd, 6));
+  CHECK(e.preview.bottomRows(nd) == Eigen::MatrixXd::Zero(nd, 2));
+  CHECK(e.affine.tail(nd) == Eigen::VectorXd::Zero(nd));
+  // Q: the vehicle block as without [offset_free], the disturbance block diag(disturbance_noise).
+  const GeneratedController plain = Generate(ParseSpecText(kSpec, "estimated.toml"));
+  CHECK(e.process_noise.topLeftCorner(ns, ns) == plain.estimator->process_noise);
+  CHECK(e.process_noise.bottomRightCorner(nd, nd) == Eigen::Vector2d(0.5, 2.0).asDiagonal().toDenseMatrix());
+  CHECK(e.process_noise.topRightCorner(ns, nd) == Eigen::MatrixXd::Zero(ns, nd));
+  CHECK(e.initial_variance.tail(nd) == Eigen::Vector2d(50.0, 200.0));
+  // The emitted header declares the augmented size and the combined step.
+  const std::string header = EmitController(g)[0].text;
+  CHECK(header.find("inline constexpr int kEstimatorStates = kNumStates + kNumEstimated;") != std::string::npos);
+  CHECK(header.find("StepWithReadings(") != std::string::npos);
+}
+
 TEST_CASE("Estimator design: a controller without [estimator] emits nothing of it") {
   std::string text = kSpec;
   text = text.substr(0, text.find("[estimator]"));

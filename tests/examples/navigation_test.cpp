@@ -1,0 +1,218 @@
+// Navigation in the loop: the sensors of a scenario or campaign case (their file keys and their
+// simulation: rates, latency, dropouts, noise), controllers with an estimator fed their readings,
+// a known thruster failure, and the capacity argument for single failures.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "closed_loop.hpp"
+#include "scenario_runs.hpp"
+#include "sensor.hpp"
+
+namespace holdfast::validation {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+const char* kBase = R"(
+name = "nav"
+duration = 2.0
+controllers = ["pilim"]
+[faults]
+)";
+
+std::string FaultsError(const std::string& keys) {
+  try {
+    ParseScenarioText(std::string(kBase) + keys, "nav.toml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const SensorSpec& Named(const std::vector<SensorSpec>& sensors, const std::string& name) {
+  for (const SensorSpec& s : sensors) {
+    if (s.name == name) return s;
+  }
+  FAIL("no sensor ", name);
+  return sensors.front();
+}
+
+}  // namespace
+
+TEST_CASE("Sensors in a file: the default set, a table that changes some keys, and errors that name the field and the fix") {
+  const Scenario all = ParseScenarioText(std::string(kBase) + "sensors = \"default\"\n", "nav.toml");
+  REQUIRE(all.faults.sensors.size() == 4);
+  const SensorSpec& imu = Named(all.faults.sensors, "imu");
+  CHECK(imu.rate_hz == 100.0);
+  CHECK(imu.sigma[0] == doctest::Approx(0.5 * kDegree));
+  CHECK(imu.sigma[3] == 0.002);
+  CHECK(Named(all.faults.sensors, "dvl").dropout == 0.1);
+  CHECK(Named(all.faults.sensors, "fix").latency_s == 0.4);
+  CHECK(Named(all.faults.sensors, "fix").states == std::vector<int>{6, 7});
+  CHECK(Named(all.faults.sensors, "depth").states == std::vector<int>{8});
+
+  const Scenario some =
+      ParseScenarioText(std::string(kBase) + "sensors = { imu = { angle_deg = 1.0 }, fix = { sigma_m = 0.1, rate_hz = 2.0 } }\n", "nav.toml");
+  REQUIRE(some.faults.sensors.size() == 2);
+  CHECK(Named(some.faults.sensors, "imu").sigma[1] == doctest::Approx(kDegree));
+  CHECK(Named(some.faults.sensors, "imu").sigma[4] == 0.002);  // unnamed keys keep the default
+  CHECK(Named(some.faults.sensors, "fix").sigma[1] == 0.1);
+  CHECK(Named(some.faults.sensors, "fix").rate_hz == 2.0);
+  CHECK(Named(some.faults.sensors, "fix").latency_s == 0.4);
+
+  CHECK(FaultsError("sensors = \"all\"\n").find("nav.toml: [faults].sensors: unknown sensor set \"all\". Fix: write sensors = \"default\"") == 0);
+  CHECK(FaultsError("sensors = { gps = {} }\n").find("[faults].sensors.gps: unknown table") != std::string::npos);
+  CHECK(FaultsError("sensors = { gps = {} }\n").find("Fix: remove it or use one of: imu, depth, dvl, fix") != std::string::npos);
+  CHECK(FaultsError("sensors = { imu = { rate_hz = 30.0 } }\n")
+            .find("[faults].sensors.imu.rate_hz: the period 1/30 s is not a whole number of 1 ms plant steps") != std::string::npos);
+  CHECK(FaultsError("sensors = { fix = { latency_s = 0.0005 } }\n").find("[faults].sensors.fix.latency_s: 0.0005 s is not a multiple") !=
+        std::string::npos);
+  CHECK(FaultsError("sensors = { dvl = { dropout = 1.0 } }\n").find("[faults].sensors.dvl.dropout: 1 is outside [0, 0.99]") != std::string::npos);
+  CHECK(FaultsError("sensors = { depth = { sigma_mps = 0.1 } }\n").find("[faults].sensors.depth.sigma_mps: unknown key") != std::string::npos);
+  CHECK(FaultsError("sensors = {}\n").find("[faults].sensors: no sensor listed") != std::string::npos);
+  CHECK(FaultsError("sensors = \"default\"\nnoise = { position_m = 0.02 }\n")
+            .find("[faults].noise: the measured-state noise does not apply with sensors") != std::string::npos);
+  CHECK(FaultsError("failure_known = true\n").find("[faults].failure_known: no failed thruster to know of") != std::string::npos);
+  CHECK(FaultsError("failed_thruster = \"F1\"\nfailure_known = 1\n").find("[faults].failure_known: expected true or false") != std::string::npos);
+}
+
+TEST_CASE("Sensors in the simulation: each reads its states at its rate, arrives after its latency or is lost, with its noise") {
+  Faults faults;
+  faults.sensors = DefaultSensors();
+  faults.measurement_delay = 0.2;  // added to every sensor's latency
+  faults.noise_seed = 11;
+  Sensor sensor(faults, 1e-3);
+  sensor.KeepReadings(true);
+  State truth = State::Zero();
+  for (int i = 0; i < 12; ++i) truth(i) = 0.1 * (i + 1);
+  const long steps = 60000;  // 60 s
+  std::map<int, int> count;
+  std::map<int, double> sum_sq;
+  std::map<int, long> lag;
+  bool lag_exact = true, ordered = true, navigation_newest = true;
+  for (long i = 0; i < steps; ++i) {
+    const State navigation = sensor.Measure(i, truth);
+    long last_taken = -1;
+    for (const SensorReading& r : sensor.TakeReadings()) {
+      ++count[r.state];
+      sum_sq[r.state] += (r.value - truth(r.state)) * (r.value - truth(r.state));
+      const long expected = r.state >= 6 && r.state <= 7 ? 600 : 200;  // fix 0.4 s, the others 0 s, + 0.2 s
+      lag_exact &= i - r.taken_step == expected;
+      ordered &= r.taken_step >= last_taken;
+      last_taken = r.taken_step;
+      navigation_newest &= navigation(r.state) == r.value;  // what a controller without an estimator measures
+    }
+  }
+  CHECK(lag_exact);
+  CHECK(ordered);
+  CHECK(navigation_newest);
+  // Readings that arrived within the 60 s: (60 s − latency) · rate, the DVL's less its dropouts.
+  CHECK(count[10] == 5980);  // imu, 100 Hz, 0.2 s late
+  CHECK(count[8] == 598);    // depth, 10 Hz
+  CHECK(count[6] == 60);     // fix, 1 Hz, 0.6 s late: taken at 0 … 59 s, arrived by 59.6 s
+  const double dvl_events = 299.0;
+  const double kept = count[0] / dvl_events;
+  // 10 % dropouts: over 299 events the kept fraction has σ ≈ 1.7 %; within ±5 % is ≈ 3σ.
+  CHECK(kept > 0.85);
+  CHECK(kept < 0.95);
+  CHECK(count[1] == count[0]);  // a dropout loses all three axes at once
+  // The noise: σ estimated from n readings has a relative σ of 1/√(2n): 5980 → 0.9 %, 598 → 2.9 %,
+  // 60 → 9 %; the bounds are about 3 of those.
+  CHECK(std::sqrt(sum_sq[10] / count[10]) == doctest::Approx(0.5 * kDegree).epsilon(0.05));
+  CHECK(std::sqrt(sum_sq[4] / count[4]) == doctest::Approx(0.002).epsilon(0.05));
+  CHECK(std::sqrt(sum_sq[8] / count[8]) == doctest::Approx(0.02).epsilon(0.08));
+  CHECK(std::sqrt(sum_sq[6] / count[6]) == doctest::Approx(0.02).epsilon(0.3));
+}
+
+TEST_CASE("Estimator controllers in the loop: the vehicle's sensors and a one-sample delay, where the raw-measurement MPC fails") {
+  Scenario pitch = LoadScenario("pitch");
+  pitch.duration = 20.0;
+  RunSpec raw = LabelSpec(pitch, "mpc", 1.0, 1000);
+  raw.faults.sensors = DefaultSensors();
+  raw.faults.noise_seed = 5;
+  RunSpec estimated = raw;
+  estimated.controller = {"koch2017_estimator", "koch2017_estimator"};
+  const RunMetrics r = RunClosedLoop(raw).metrics;
+  const RunMetrics e = RunClosedLoop(estimated).metrics;
+  MESSAGE("sensors: raw MPC peak |theta| ", r.peak_abs_theta_deg, " deg |x| ", r.peak_abs_x_m, " m; estimator MPC ", e.peak_abs_theta_deg,
+          " deg ", e.peak_abs_x_m, " m");
+  // The raw MPC acts on the newest reading of each state (position only once a second and 0.4 s
+  // old): it leaves the arm's tolerance by far; the estimator MPC stays within it.
+  CHECK(std::max(r.peak_abs_x_m, r.peak_abs_z_m) > 0.2);
+  CHECK(e.peak_abs_theta_deg < 1.0);
+  CHECK(std::max({e.peak_abs_x_m, e.peak_abs_y_m, e.peak_abs_z_m}) < 0.05);
+  CHECK(e.invalid_samples == 0);
+
+  // A whole-state measurement one sample old (the campaign's delay_one_sample): the estimator
+  // fuses it at its age and predicts through the inputs applied since, which the raw MPC cannot.
+  RunSpec delayed = LabelSpec(pitch, "mpc", 1.0, 1000);
+  const double nominal = RunClosedLoop(delayed).metrics.peak_abs_theta_deg;
+  delayed.faults.measurement_delay = 0.2;
+  RunSpec delayed_estimated = delayed;
+  delayed_estimated.controller = {"koch2017_estimator", "koch2017_estimator"};
+  const double raw_delayed = RunClosedLoop(delayed).metrics.peak_abs_theta_deg;
+  const double estimated_delayed = RunClosedLoop(delayed_estimated).metrics.peak_abs_theta_deg;
+  MESSAGE("0.2 s delay: peak |theta| nominal ", nominal, " deg, raw ", raw_delayed, ", estimator ", estimated_delayed);
+  CHECK(raw_delayed > 10.0 * nominal);
+  CHECK(estimated_delayed < 4.0 * nominal);
+
+  // The offset-free estimator controller (its estimator carries the disturbance states) too.
+  RunSpec offset_free = estimated;
+  offset_free.controller = {"koch2017_offset_free_estimator", "koch2017_offset_free_estimator"};
+  const RunMetrics o = RunClosedLoop(offset_free).metrics;
+  CHECK(o.peak_abs_theta_deg < 1.0);
+  CHECK(std::max({o.peak_abs_x_m, o.peak_abs_y_m, o.peak_abs_z_m}) < 0.05);
+}
+
+TEST_CASE("A known thruster failure: the generated controller commands 0 N on it and holds station where the capacity allows") {
+  Scenario pitch = LoadScenario("pitch");
+  pitch.duration = 20.0;
+  RunSpec spec = LabelSpec(pitch, "mpc", 1.0, 50);
+  spec.faults.failed_thruster = 0;  // F1, a surge thruster: survivable (below)
+  spec.faults.failure_known = true;
+  const RunResult run = RunClosedLoop(spec);
+  bool zero = true;
+  for (const LogRow& row : run.rows) zero &= row.thrust(0) == 0.0;
+  CHECK(zero);
+  CHECK(run.metrics.peak_abs_theta_deg < 1.0);
+  CHECK(std::max(run.metrics.peak_abs_x_m, run.metrics.peak_abs_z_m) < 0.05);
+  // Not told, the controller keeps commanding F1 (the plant gives 0 N): the plan differs.
+  RunSpec unknown = spec;
+  unknown.faults.failure_known = false;
+  bool commanded = false;
+  for (const LogRow& row : RunClosedLoop(unknown).rows) commanded |= row.thrust(0) != 0.0;
+  CHECK(commanded);
+}
+
+TEST_CASE("Capacity: which single failures no controller survives (koch2017: the heave pair, BlueROV2 Heavy: none)") {
+  for (const char* name : {"pitch", "surge"}) {
+    CAPTURE(name);
+    const std::vector<FailureCapacity> report = SingleFailureCapacity(LabelSpec(LoadScenario(name), "mpc", 1.0));
+    REQUIRE(report.size() == 6);
+    for (int i = 0; i < 4; ++i) {
+      CAPTURE(report[static_cast<size_t>(i)].thruster);
+      CHECK(report[static_cast<size_t>(i)].survivable);
+      CHECK(report[static_cast<size_t>(i)].worst_residual < 1e-6);
+    }
+    // F5 or F6 alone cannot give the 58.8 N of net buoyancy without a pitch moment the righting
+    // moment cannot hold: a residual of tens of N m from the start.
+    for (int i = 4; i < 6; ++i) {
+      CAPTURE(report[static_cast<size_t>(i)].thruster);
+      CHECK_FALSE(report[static_cast<size_t>(i)].survivable);
+      CHECK(report[static_cast<size_t>(i)].worst_residual > 20.0);
+    }
+  }
+  const std::vector<FailureCapacity> rov = SingleFailureCapacity(LabelSpec(LoadScenario("arm_bluerov2"), "mpc", 1.0));
+  REQUIRE(rov.size() == 8);
+  for (const FailureCapacity& f : rov) {
+    CAPTURE(f.thruster);
+    CHECK(f.survivable);
+  }
+}
+
+}  // namespace holdfast::validation
