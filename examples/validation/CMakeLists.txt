@@ -19,4 +19,5 @@ set_target_properties(holdfast_validation PROPERTIES EXPORT_NAME validation)
 # The project's own tool: every checked-in controller.
 holdfast_add_validation_tool(holdfast-validate CONTROLLERS koch2017 koch2017_offset_free koch2017_lagged
                              koch2017_offset_free_lagged koch2017_float koch2017_estimator
-                             koch2017_offset_free_estimator bluerov2_heavy bluerov2_heavy_offset_free bluerov2_heavy_estimator)
+                             koch2017_offset_free_estimator koch2017_estimator_delayed bluerov2_heavy bluerov2_heavy_offset_free
+                             bluerov2_heavy_estimator)

@@ -64,6 +64,7 @@ Faults DrawFaults(const FaultSpec& k, std::uint64_t seed, const std::vector<std:
     }
   }
   f.failure_known = k.fail_thruster && k.failure_known;
+  f.computation_delay = k.computation_delay;
   f.sensors = k.sensors;
   f.measurement_delay = k.measurement_delay;
   f.noise_sigma = k.noise_sigma;

@@ -48,6 +48,7 @@ struct Faults {
   double buoyancy = 1.0, righting = 1.0;
   int failed_thruster = -1;            ///< index of a thruster stuck at 0 N, −1: none
   bool failure_known = false;          ///< generated controllers are told (their bounds on it are 0 N)
+  bool computation_delay = false;      ///< generated controllers' thrust applied one sample late
   double measurement_delay = 0.0;      ///< age of the measurement the controller gets [s]
   State noise_sigma = State::Zero();   ///< σ of the measurement noise per state (model units)
   double noise_period = 0.2;           ///< the noise is drawn every noise_period and held (a 5 Hz navigation solution)

@@ -36,10 +36,12 @@ struct HasEstimator<D, std::void_t<decltype(D::kHasEstimator)>> : std::bool_cons
 template <typename D, bool = HasEstimator<D>::value>
 struct EstimatorOf {
   struct Workspace {};
+  static constexpr bool kComputationDelay = false;
 };
 template <typename D>
 struct EstimatorOf<D, true> {
   using Workspace = typename D::EstimatorWorkspace;
+  static constexpr bool kComputationDelay = D::kComputationDelay;
 };
 
 /// The generated controller D with the preview of eq. 4.1: at sample k it sees c·w((k + j) Ts)
@@ -52,8 +54,14 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
       : scenario_(spec.scenario), certainty_(spec.certainty), keep_inputs_(spec.keep_step_inputs),
         steps_per_sample_(std::lround(D::kSampleTime / spec.scenario.plant_step)), pre_roll_samples_(pre_roll_samples),
         workspace_(std::make_unique<typename D::Workspace>()),
-        estimator_(std::make_unique<typename EstimatorOf<D>::Workspace>()), held_(initial) {
+        estimator_(std::make_unique<typename EstimatorOf<D>::Workspace>()),
+        delayed_(EstimatorOf<D>::kComputationDelay || spec.faults.computation_delay), held_(initial), pending_(initial) {
     D::Reset(*workspace_);
+    if constexpr (EstimatorOf<D>::kComputationDelay) {
+      // What the actuators apply until the first computed thrust takes over.
+      workspace_->previous_thrust = initial.template cast<typename D::Scalar>();
+      workspace_->has_previous_thrust = true;
+    }
     if (spec.faults.failure_known && spec.faults.failed_thruster >= 0) {
       // The controller is told: that thruster's run-time bounds are 0 N (the QP redistributes).
       const auto& p = D::problem();
@@ -109,7 +117,12 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
     }
     const auto stop = std::chrono::steady_clock::now();
     const double cpu_stop = ThreadCpuMicroseconds();
-    held_ = thrust.template cast<double>();
+    if (delayed_) {  // computed now, applied from the next sample
+      held_ = pending_;
+      pending_ = thrust.template cast<double>();
+    } else {
+      held_ = thrust.template cast<double>();
+    }
     if (k >= 0) {
       SampleRecord r;
       r.time = static_cast<double>(k) * D::kSampleTime;
@@ -136,7 +149,7 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
         for (int j = 0; j < D::kHorizon; ++j) {
           for (int i = 0; i < D::kNumPreviewed; ++i) r.inputs.push_back(static_cast<double>(preview(i, j)));
         }
-        for (int i = 0; i < D::kNumInputs; ++i) r.thrust.push_back(held_(i));
+        for (int i = 0; i < D::kNumInputs; ++i) r.thrust.push_back(static_cast<double>(thrust(i)));
       }
       samples_.push_back(std::move(r));
     }
@@ -183,7 +196,9 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
   std::unique_ptr<typename D::Workspace> workspace_;
   std::unique_ptr<typename EstimatorOf<D>::Workspace> estimator_;
   std::vector<runtime::Reading<typename D::Scalar>> readings_;
+  bool delayed_;  ///< the thrust computed at a sample is applied at the next
   Thrust held_;
+  Thrust pending_;
   Thrust trim_;
   std::vector<SampleRecord> samples_;
 };

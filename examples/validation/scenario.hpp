@@ -74,6 +74,9 @@ struct FaultSpec {
   std::string failed_thruster_name;  ///< its input name (e.g. "F3"); "" with fail_thruster: drawn per run
   int failed_thruster = -1;       ///< its index, set when the run knows the vehicle; −1: none (or drawn)
   bool failure_known = false;     ///< the controller is told which thruster failed (run-time bounds)
+  /// Every generated controller's thrust is applied one sample after it is computed (as the
+  /// ones whose spec has [estimator].computation_delay always are).
+  bool computation_delay = false;
   double measurement_delay = 0.0; ///< [s]; with sensors: added to every sensor's latency
   /// Simulated navigation sensors; empty: the controllers measure the state (with noise_sigma,
   /// noise_period and measurement_delay).
@@ -82,7 +85,7 @@ struct FaultSpec {
 
   bool Any() const {
     return parameter_spread > 0.0 || noise_sigma.cwiseAbs().maxCoeff() > 0.0 || fail_thruster || measurement_delay > 0.0 ||
-           !sensors.empty();
+           !sensors.empty() || computation_delay;
   }
 };
 

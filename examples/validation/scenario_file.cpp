@@ -202,8 +202,8 @@ std::vector<SensorSpec> ReadSensors(const Reader& r, const toml::node& node, con
 
 FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::string& where,
                         std::initializer_list<std::string_view> extra) {
-  std::vector<std::string_view> allowed{"parameter_spread", "noise",  "noise_period",      "failed_thruster",
-                                        "failure_known",    "sensors", "measurement_delay"};
+  std::vector<std::string_view> allowed{"parameter_spread", "noise",   "noise_period",      "failed_thruster",
+                                        "failure_known",    "sensors", "measurement_delay", "computation_delay"};
   allowed.insert(allowed.end(), extra.begin(), extra.end());
   for (const auto& [key, node] : table) {
     if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
@@ -242,6 +242,13 @@ FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::st
     if (k.failure_known && !k.fail_thruster) {
       r.Fail(where + ".failure_known", "no failed thruster to know of", "add failed_thruster = \"random\" (or a name), or drop failure_known");
     }
+  }
+  if (const toml::node* node = table.get("computation_delay")) {
+    if (!node->is_boolean()) {
+      r.Fail(where + ".computation_delay", "expected true or false",
+             "write computation_delay = true to apply every generated controller's thrust one sample late");
+    }
+    k.computation_delay = *node->value<bool>();
   }
   if (const toml::node* node = table.get("sensors")) {
     k.sensors = ReadSensors(r, *node, where + ".sensors");

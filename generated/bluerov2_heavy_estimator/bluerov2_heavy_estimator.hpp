@@ -68,6 +68,8 @@ void Reset(Workspace& workspace) noexcept;
 /// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude
 /// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): u 0.0133, v 0.0134, w 0.0107, p 0.002, q 0.002, r 0.002, x 0.00438, y 0.00439, z 0.00434, phi 0.00111, theta 0.00111, psi 0.00111.
 inline constexpr int kEstimatorMaxDelay = 12;  // oldest reading fused [samples]
+/// The thrust StepWithReadings() returns is applied at this sample (no computation delay).
+inline constexpr bool kComputationDelay = false;
 inline constexpr int kEstimatorStates = kNumStates;
 using EstimatorModel = runtime::EstimatorModel<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed>;
 using EstimatorWorkspace = runtime::EstimatorWorkspace<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed, kEstimatorMaxDelay>;
@@ -131,6 +133,7 @@ struct Descriptor {
   static constexpr bool kHasEstimator = true;
   static constexpr int kEstimatorMaxDelay = holdfast::generated::bluerov2_heavy_estimator::kEstimatorMaxDelay;
   static constexpr int kEstimatorStates = holdfast::generated::bluerov2_heavy_estimator::kEstimatorStates;  ///< kNumStates + kNumEstimated
+  static constexpr bool kComputationDelay = holdfast::generated::bluerov2_heavy_estimator::kComputationDelay;  ///< thrust applied at the next sample
   using EstimatorModel = holdfast::generated::bluerov2_heavy_estimator::EstimatorModel;
   using EstimatorWorkspace = holdfast::generated::bluerov2_heavy_estimator::EstimatorWorkspace;
   static const EstimatorModel& estimator_model() noexcept { return holdfast::generated::bluerov2_heavy_estimator::estimator_model(); }

@@ -634,8 +634,8 @@ const EstimatorModel& estimator_model() noexcept { return kEstimatorModel; }
 runtime::StepInfo StepWithReadings(const Reading* readings, int count, const StateVector& x_reference,
                                    const PreviewMatrix& preview, EstimatorWorkspace& estimator, Workspace& workspace,
                                    InputVector& thrust, runtime::EstimatorInfo* estimator_info) noexcept {
-  return runtime::EstimatedStep(kProblem, kEstimatorModel, readings, count, x_reference, preview, estimator, workspace,
-                                thrust, estimator_info);
+  return runtime::EstimatedStep<kComputationDelay>(kProblem, kEstimatorModel, readings, count, x_reference, preview,
+                                                   estimator, workspace, thrust, estimator_info);
 }
 
 }  // namespace holdfast::generated::koch2017_estimator

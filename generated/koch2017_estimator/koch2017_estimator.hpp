@@ -68,6 +68,8 @@ void Reset(Workspace& workspace) noexcept;
 /// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude
 /// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): u 0.0114, v 0.00698, w 0.00698, p 0.002, q 0.00198, r 0.00199, x 0.00812, y 0.00771, z 0.0077, phi 0.00189, theta 0.00186, psi 0.00186.
 inline constexpr int kEstimatorMaxDelay = 5;  // oldest reading fused [samples]
+/// The thrust StepWithReadings() returns is applied at this sample (no computation delay).
+inline constexpr bool kComputationDelay = false;
 inline constexpr int kEstimatorStates = kNumStates;
 using EstimatorModel = runtime::EstimatorModel<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed>;
 using EstimatorWorkspace = runtime::EstimatorWorkspace<Scalar, kEstimatorStates, kNumInputs, kNumPreviewed, kEstimatorMaxDelay>;
@@ -131,6 +133,7 @@ struct Descriptor {
   static constexpr bool kHasEstimator = true;
   static constexpr int kEstimatorMaxDelay = holdfast::generated::koch2017_estimator::kEstimatorMaxDelay;
   static constexpr int kEstimatorStates = holdfast::generated::koch2017_estimator::kEstimatorStates;  ///< kNumStates + kNumEstimated
+  static constexpr bool kComputationDelay = holdfast::generated::koch2017_estimator::kComputationDelay;  ///< thrust applied at the next sample
   using EstimatorModel = holdfast::generated::koch2017_estimator::EstimatorModel;
   using EstimatorWorkspace = holdfast::generated::koch2017_estimator::EstimatorWorkspace;
   static const EstimatorModel& estimator_model() noexcept { return holdfast::generated::koch2017_estimator::estimator_model(); }

@@ -72,6 +72,8 @@ void Reset(Workspace& workspace) noexcept;
 /// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude
 /// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): u 0.00988, v 0.00707, w 0.00707, p 0.002, q 0.00194, r 0.00194, x 0.00816, y 0.00795, z 0.00795, phi 0.00189, theta 0.00187, psi 0.00186, d_w1 1.38, d_w2 1.66, d_w3 1.65, d_w4 1.07, d_w5 1.07, d_w6 1.07.
 inline constexpr int kEstimatorMaxDelay = 5;  // oldest reading fused [samples]
+/// The thrust StepWithReadings() returns is applied at this sample (no computation delay).
+inline constexpr bool kComputationDelay = false;
 /// The estimator's state is [x - x_p; d]: the controller's states and its kNumEstimated disturbance
 /// states (StepWithReadings() steps on both; the built-in observer does not run).
 inline constexpr int kEstimatorStates = kNumStates + kNumEstimated;
@@ -137,6 +139,7 @@ struct Descriptor {
   static constexpr bool kHasEstimator = true;
   static constexpr int kEstimatorMaxDelay = holdfast::generated::koch2017_offset_free_estimator::kEstimatorMaxDelay;
   static constexpr int kEstimatorStates = holdfast::generated::koch2017_offset_free_estimator::kEstimatorStates;  ///< kNumStates + kNumEstimated
+  static constexpr bool kComputationDelay = holdfast::generated::koch2017_offset_free_estimator::kComputationDelay;  ///< thrust applied at the next sample
   using EstimatorModel = holdfast::generated::koch2017_offset_free_estimator::EstimatorModel;
   using EstimatorWorkspace = holdfast::generated::koch2017_offset_free_estimator::EstimatorWorkspace;
   static const EstimatorModel& estimator_model() noexcept { return holdfast::generated::koch2017_offset_free_estimator::estimator_model(); }

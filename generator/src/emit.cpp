@@ -179,6 +179,11 @@ class Emitter {
                        "/// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): {}.\n",
                        std_list);
     out += fmt::format("inline constexpr int kEstimatorMaxDelay = {};  // oldest reading fused [samples]\n", g_.spec.estimator_max_delay);
+    out += fmt::format("/// {}\n", g_.spec.estimator_computation_delay
+                                         ? "The thrust StepWithReadings() returns is applied at the next sample (computation delay): it plans\n"
+                                           "/// from the estimate predicted one sample ahead through the thrust applied meanwhile."
+                                         : "The thrust StepWithReadings() returns is applied at this sample (no computation delay).");
+    out += fmt::format("inline constexpr bool kComputationDelay = {};\n", g_.spec.estimator_computation_delay ? "true" : "false");
     if (g_.offset_free) {
       out += "/// The estimator's state is [x - x_p; d]: the controller's states and its kNumEstimated disturbance\n"
              "/// states (StepWithReadings() steps on both; the built-in observer does not run).\n";
@@ -266,6 +271,7 @@ class Emitter {
       out += "  static constexpr bool kHasEstimator = true;\n";
       out += "  static constexpr int kEstimatorMaxDelay = " + n + "::kEstimatorMaxDelay;\n";
       out += "  static constexpr int kEstimatorStates = " + n + "::kEstimatorStates;  ///< kNumStates + kNumEstimated\n";
+      out += "  static constexpr bool kComputationDelay = " + n + "::kComputationDelay;  ///< thrust applied at the next sample\n";
       out += "  using EstimatorModel = " + n + "::EstimatorModel;\n";
       out += "  using EstimatorWorkspace = " + n + "::EstimatorWorkspace;\n";
       out += "  static const EstimatorModel& estimator_model() noexcept { return " + n + "::estimator_model(); }\n";
@@ -411,8 +417,8 @@ class Emitter {
       out += "runtime::StepInfo StepWithReadings(const Reading* readings, int count, const StateVector& x_reference,\n"
              "                                   const PreviewMatrix& preview, EstimatorWorkspace& estimator, Workspace& workspace,\n"
              "                                   InputVector& thrust, runtime::EstimatorInfo* estimator_info) noexcept {\n"
-             "  return runtime::EstimatedStep(kProblem, kEstimatorModel, readings, count, x_reference, preview, estimator, workspace,\n"
-             "                                thrust, estimator_info);\n}\n\n";
+             "  return runtime::EstimatedStep<kComputationDelay>(kProblem, kEstimatorModel, readings, count, x_reference, preview,\n"
+             "                                                   estimator, workspace, thrust, estimator_info);\n}\n\n";
     }
     out += fmt::format("}}  // namespace {}\n\n", g_.spec.cpp_namespace);
     out += StepInstantiation();

@@ -442,7 +442,7 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
 
   // [estimator]
   if (const toml::table* est = r.Table("estimator", false)) {
-    r.RejectUnknownKeys(*est, "estimator", {"wrench_noise", "state_noise", "initial_std", "max_delay", "gate"});
+    r.RejectUnknownKeys(*est, "estimator", {"wrench_noise", "state_noise", "initial_std", "max_delay", "gate", "computation_delay"});
     spec.estimator = true;
     auto sigmas = [&](const char* key, const std::vector<Signal>& signals, double fallback, bool zero_allowed, const char* fix) {
       const std::string field = fmt::format("[estimator].{}", key);
@@ -473,6 +473,13 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     if (!(spec.estimator_gate == 0.0 || (spec.estimator_gate >= 1.0 && std::isfinite(spec.estimator_gate)))) {
       Fail(path, "[estimator].gate", fmt::format("must be 0 (no gate) or at least 1 standard deviation, got {}", spec.estimator_gate),
            "use e.g. 5.0, or 0 to fuse every reading");
+    }
+    if (const toml::node* node = est->get("computation_delay")) {
+      if (!node->is_boolean()) {
+        Fail(path, "[estimator].computation_delay", "expected true or false",
+             "write computation_delay = true when the thrust computed at a sample is applied at the next one");
+      }
+      spec.estimator_computation_delay = *node->value<bool>();
     }
   }
 

@@ -77,6 +77,7 @@ TEST_CASE("Sensors in a file: the default set, a table that changes some keys, a
   CHECK(FaultsError("sensors = {}\n").find("[faults].sensors: no sensor listed") != std::string::npos);
   CHECK(FaultsError("sensors = \"default\"\nnoise = { position_m = 0.02 }\n")
             .find("[faults].noise: the measured-state noise does not apply with sensors") != std::string::npos);
+  CHECK(FaultsError("computation_delay = \"yes\"\n").find("[faults].computation_delay: expected true or false") != std::string::npos);
   CHECK(FaultsError("failure_known = true\n").find("[faults].failure_known: no failed thruster to know of") != std::string::npos);
   CHECK(FaultsError("failed_thruster = \"F1\"\nfailure_known = 1\n").find("[faults].failure_known: expected true or false") != std::string::npos);
 }
@@ -167,6 +168,36 @@ TEST_CASE("Estimator controllers in the loop: the vehicle's sensors and a one-sa
   const RunMetrics o = RunClosedLoop(offset_free).metrics;
   CHECK(o.peak_abs_theta_deg < 1.0);
   CHECK(std::max({o.peak_abs_x_m, o.peak_abs_y_m, o.peak_abs_z_m}) < 0.05);
+}
+
+TEST_CASE("Computation delay: the thrust applied one sample late, which only the controller that models it survives") {
+  Scenario pitch = LoadScenario("pitch");
+  pitch.duration = 20.0;
+  RunSpec plain = LabelSpec(pitch, "koch2017_estimator", 1.0, 50);
+  const double on_time = RunClosedLoop(plain).metrics.peak_abs_theta_deg;
+  plain.faults.computation_delay = true;  // the firmware applies every computed thrust at the next sample
+  RunSpec modelled = plain;
+  modelled.controller = {"koch2017_estimator_delayed", "koch2017_estimator_delayed"};
+  const RunResult late = RunClosedLoop(plain);
+  const RunResult planned = RunClosedLoop(modelled);
+  MESSAGE("peak |theta|: on time ", on_time, " deg; one sample late, not modelled ", late.metrics.peak_abs_theta_deg, ", modelled ",
+          planned.metrics.peak_abs_theta_deg);
+  CHECK(late.metrics.peak_abs_theta_deg > 1.0);
+  CHECK(planned.metrics.peak_abs_theta_deg < 5.0 * on_time);
+  CHECK(planned.metrics.invalid_samples == 0);
+  // The applied thrust lags the computed one by exactly one sample: the row logged at sample k
+  // (every 200 plant steps of 1 ms) carries what the step computed at sample k − 1.
+  modelled.keep_step_inputs = true;
+  modelled.log_every = 200;
+  const RunResult logged = RunClosedLoop(modelled);
+  int checked = 0;
+  bool lagged = true;
+  for (size_t k = 1; k < logged.rows.size() && k < logged.samples.size(); ++k) {
+    for (int i = 0; i < 6; ++i) lagged &= logged.rows[k].thrust(i) == logged.samples[k - 1].thrust[static_cast<size_t>(i)];
+    ++checked;
+  }
+  CHECK(lagged);
+  CHECK(checked == 99);  // samples 1 … 99 of the 100 in 20 s
 }
 
 TEST_CASE("A known thruster failure: the generated controller commands 0 N on it and holds station where the capacity allows") {

@@ -339,6 +339,8 @@ TEST_CASE("Spec error: [estimator] values out of range name the signal, the valu
   CheckMessage(GenerateError(kEstimator + "gate = 0.5\n"),
                {"[estimator].gate: must be 0 (no gate) or at least 1 standard deviation, got 0.5", "Fix: use e.g. 5.0"});
   CheckMessage(GenerateError(kEstimator + "sensors = 1\n"), {"[estimator].sensors", "unknown"});
+  CheckMessage(GenerateError(kEstimator + "computation_delay = 1\n"),
+               {"[estimator].computation_delay: expected true or false", "Fix: write computation_delay = true"});
 }
 
 const std::string kOffsetFree = std::string(kValidSpec) + "[offset_free]\nchannels = [\"w1\", \"w3\"]\n";

@@ -81,7 +81,9 @@ StepInfo InstantiateEstimatedStep(const MpcProblem<Scalar, 12, Nu, 6, 10, Nd>& p
                                   Eigen::Matrix<Scalar, Nu, 1>& thrust) noexcept {
   EstimatorInfo info;
   if (MpcSetInputBounds(problem, workspace, thrust, thrust) != SolveStatus::kConverged) MpcClearInputBounds(workspace);
-  return EstimatedStep(problem, model, readings, count, reference, preview, estimator, workspace, thrust, &info);
+  const StepInfo on_time = EstimatedStep(problem, model, readings, count, reference, preview, estimator, workspace, thrust, &info);
+  const StepInfo delayed = EstimatedStep<true>(problem, model, readings, count, reference, preview, estimator, workspace, thrust, &info);
+  return on_time.status == SolveStatus::kConverged ? delayed : on_time;
 }
 
 template StepInfo InstantiateEstimatedStep<double, 8, 0>(const MpcProblem<double, 12, 8, 6, 10, 0>&, const EstimatorModel<double, 12, 8, 6>&,

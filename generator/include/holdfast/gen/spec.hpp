@@ -66,6 +66,9 @@ struct ControllerSpec {
   Eigen::VectorXd estimator_initial_std;   ///< σ of each state after a reset [state units]
   int estimator_max_delay = 0;             ///< age of the oldest reading fused [samples]
   double estimator_gate = 0.0;             ///< innovation gate [σ]; 0: none
+  /// The thrust computed at sample k is applied at k + 1 (one sample of computation delay): the
+  /// step plans from the estimate predicted one sample ahead through the thrust being applied.
+  bool estimator_computation_delay = false;
 
   int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase; kDerivedCap: Generate() derives it
   int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase; kDerivedCap: derived

@@ -8,7 +8,10 @@
 ///   3. EstimatorPredict() with the thrust just returned (minus trim) and the preview's first
 ///      column, so the next call starts from x̂[k+1|k].
 ///
-/// The thrust returned is the one applied at this sample (no computation delay is modelled).
+/// Without a computation delay the thrust returned is applied at this sample; with one
+/// (ComputationDelay, spec [estimator].computation_delay) it is applied at the next sample: the
+/// plan starts from x̂[k+1|k], predicted through the thrust returned last time (which is what the
+/// actuators apply meanwhile), and the filter's time update uses that applied thrust.
 /// Readings are relative to the operating point x_p (problem().operating_state), as the
 /// estimator's. For an offset-free controller (Nd > 0) the estimator's state is augmented with
 /// the Nd disturbance states, [δx; d], and the step takes x̂ and d̂ from it (MpcStepWithEstimate:
@@ -24,7 +27,7 @@
 
 namespace holdfast::runtime {
 
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int MaxDelay, int MaxReadings>
+template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int MaxDelay, int MaxReadings>
 [[nodiscard]] StepInfo EstimatedStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& problem,
                                      const EstimatorModel<Scalar, Nx + Nd, Nu, Np>& model, const Reading<Scalar>* readings, int count,
                                      const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
@@ -34,20 +37,42 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int MaxDelay, 
                                      typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust,
                                      EstimatorInfo* estimator_info = nullptr) noexcept {
   using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
+  using Model = EstimatorModel<Scalar, Nx + Nd, Nu, Np>;
+  using Vector = Eigen::Matrix<Scalar, Nx + Nd, 1>;
   EstimatorInfo update = EstimatorUpdate(model, readings, count, estimator);
   const Eigen::Map<const typename Problem::StateVector> x_p(problem.operating_state);
-  const typename Problem::StateVector x_hat = x_p + estimator.estimate.template head<Nx>();
-  StepInfo info;
-  if constexpr (Nd > 0) {
-    const Eigen::Matrix<Scalar, Nd, 1> d_hat = estimator.estimate.template tail<Nd>();
-    info = MpcStepWithEstimate(problem, x_hat, d_hat, x_reference, preview, workspace, thrust);
-  } else {
-    info = MpcStep(problem, x_hat, x_reference, preview, workspace, thrust);
-  }
   const Eigen::Map<const typename Problem::InputVector> trim(problem.trim_input);
-  const typename Problem::InputVector applied = thrust - trim;
   Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1> w = Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1>::Zero();
   if constexpr (Np > 0) w = preview.col(0);
+
+  // The state the plan starts from, and the thrust applied until the next sample.
+  Vector start = estimator.estimate;
+  typename Problem::InputVector applied;
+  typename Problem::PreviewMatrix plan_preview = preview;
+  if constexpr (ComputationDelay) {
+    // The thrust returned last time is applied during [k, k + 1) (the trim after a reset,
+    // sanitised like a rate limit's F[k−1]); the plan starts at k + 1 from the estimate predicted
+    // through it, with the preview from k + 1 on (its last column repeated).
+    detail::SanitisePreviousThrust(problem, workspace);
+    applied = workspace.previous_thrust - trim;
+    if (model.Complete()) {
+      start = typename Model::SquareMap(model.a) * estimator.estimate + typename Model::VectorMap(model.e);
+      if constexpr (Nu > 0) start.noalias() += typename Model::InputMap(model.b) * applied;
+      if constexpr (Np > 0) start.noalias() += typename Model::PreviewMap(model.w) * w;
+    }
+    if constexpr (Np > 0 && N > 1) {
+      plan_preview.template leftCols<N - 1>() = preview.template rightCols<N - 1>();
+    }
+  }
+  const typename Problem::StateVector x_hat = x_p + start.template head<Nx>();
+  StepInfo info;
+  if constexpr (Nd > 0) {
+    const Eigen::Matrix<Scalar, Nd, 1> d_hat = start.template tail<Nd>();
+    info = MpcStepWithEstimate(problem, x_hat, d_hat, x_reference, plan_preview, workspace, thrust);
+  } else {
+    info = MpcStep(problem, x_hat, x_reference, plan_preview, workspace, thrust);
+  }
+  if constexpr (!ComputationDelay) applied = thrust - trim;
   const EstimatorInfo predict = EstimatorPredict(model, applied, w, estimator);
   if (estimator_info != nullptr) {
     update.restarted = update.restarted || predict.restarted;
