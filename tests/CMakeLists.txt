@@ -5,6 +5,10 @@ include(doctest)
 # limit, the workspace layout under four Eigen flag sets) test what the compiler accepts, which a
 # sanitizer build does not change: scripts/test's sanitizer stage turns them off.
 option(HOLDFAST_COMPILE_CHECKS "Build and register the compile-only checks" ON)
+# The size grid (tests/generated/grid: six generated controllers up to 240 variables, the
+# costliest executable to compile); scripts/test leaves it out of its sanitizer stage, where it
+# would add little: its step code is the one the other tests run under the sanitizers.
+option(HOLDFAST_GRID_TESTS "Build and register the generated-controller size grid test" ON)
 
 add_library(holdfast_doctest_main OBJECT support/doctest_main.cpp)
 target_link_libraries(holdfast_doctest_main PUBLIC doctest::doctest)

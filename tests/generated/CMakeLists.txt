@@ -64,5 +64,7 @@ ${includes}
 endfunction()
 
 # The size grid (grid_test.cpp) and the generated estimators (estimator_test.cpp).
-holdfast_add_generated_test(holdfast_grid_tests grid grid_test.cpp HOLDFAST_GRID_CONTROLLERS)
+if(HOLDFAST_GRID_TESTS)
+  holdfast_add_generated_test(holdfast_grid_tests grid grid_test.cpp HOLDFAST_GRID_CONTROLLERS)
+endif()
 holdfast_add_generated_test(holdfast_estimator_tests estimator estimator_test.cpp HOLDFAST_ESTIMATOR_CONTROLLERS)
