@@ -11,3 +11,12 @@ if(TARGET holdfast-validate)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(your_vehicle_walkthrough PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
 endif()
+
+# The campaign on a real scheduler: a single-node Slurm brought up in a temporary folder, a
+# 4-shard job array and its merge (scripts/campaign_slurm) against the single-process campaign;
+# SKIPPED (with the reason) where Slurm is not installed or cannot start.
+if(TARGET holdfast-validate)
+  add_test(NAME slurm_campaign
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign_test.sh $<TARGET_FILE:holdfast-validate> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm_campaign PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 300)
+endif()
