@@ -110,8 +110,9 @@ struct RunResult {
 
 /// One single thruster failure against a scenario's static demand (docs/reliability.md §3, the
 /// capacity argument): to hold station at the reference the thrusters must produce
-/// τ(t) = T F_trim − w(t) (the restoring wrench at the operating point minus the disturbance,
-/// level); with thruster i at 0 N and the others within their bounds, the best they can do is
+/// τ(t) = g(0) − w(t) (the plant's restoring wrench at rest, level at the origin, minus the
+/// disturbance; for koch2017, whose model has no separate g, T F_trim − w(t)); with thruster i at
+/// 0 N and the others within their bounds, the best they can do is
 /// min ‖T F − τ(t)‖. Where that residual is not zero, no controller can hold station.
 struct FailureCapacity {
   std::string thruster;         ///< input name

@@ -108,10 +108,18 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
     runtime::StepInfo info;
     runtime::EstimatorInfo estimator_info;
     if constexpr (HasEstimator<D>::value) {
+      // The readings fused first (so that the records hold x̂[k|k]), then the combined step on
+      // them (its own update has nothing left to fuse): step on the estimate, then prediction.
       const int count = ReadingsSince(step, sensor);
-      info = D::StepWithReadings(readings_.data(), count, reference, preview, *estimator_, *workspace_, thrust, &estimator_info);
+      estimator_info = runtime::EstimatorUpdate(D::estimator_model(), readings_.data(), count, *estimator_);
       const Eigen::Map<const typename D::StateVector> x_p(D::problem().operating_state);
-      x = x_p + estimator_->estimate.template head<D::kNumStates>();  // what the step ran on (the records, --bench)
+      // The records and --bench re-time Step() on x̂[k|k]: the QP this step solved for a plain
+      // estimator controller; for an offset-free one (d̂ from the estimator) or one with a
+      // computation delay (the predicted start) a QP of the same size and data, not the same one.
+      x = x_p + estimator_->estimate.template head<D::kNumStates>();
+      runtime::EstimatorInfo predicted;
+      info = D::StepWithReadings(nullptr, 0, reference, preview, *estimator_, *workspace_, thrust, &predicted);
+      if (predicted.status != runtime::SolveStatus::kConverged) estimator_info.status = predicted.status;
     } else {
       info = D::Step(x, reference, preview, *workspace_, thrust);
     }

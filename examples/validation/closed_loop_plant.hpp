@@ -357,12 +357,17 @@ Eigen::Matrix<double, Nu, 1> BoundedLeastSquares(const Eigen::Matrix<double, 6, 
   return x;
 }
 
-/// SingleFailureCapacity() on `model`: the demand τ(t) = T F_trim − w(t) every 0.1 s.
+/// SingleFailureCapacity() on `model`: the demand τ(t) = g(0) − w(t) every 0.1 s (T F_trim for
+/// koch2017).
 template <int Nu, typename Model>
 std::vector<FailureCapacity> CapacityOnModel(const RunSpec& spec, const Model& model, const VehicleController<Nu>& c) {
   using Thrust = Eigen::Matrix<double, Nu, 1>;
   const Eigen::Matrix<double, 6, Nu> T = model.Allocation();
-  const Vector6 hold = T * c.trim;
+  // The wrench that holds the plant at rest, level at the origin: a vehicle-file plant's own
+  // restoring wrench g(0) (its parameters and the scenario's scaling); koch2017's model has no
+  // separate g, its nominal trim is that equilibrium.
+  Vector6 hold = T * c.trim;
+  if constexpr (std::is_same_v<Model, models::FossenModel<Nu>>) hold = model.template Restoring<double>(0.0, 0.0);
   std::vector<FailureCapacity> report;
   const long samples = std::lround(spec.scenario.duration / 0.1);
   for (int failed = 0; failed < Nu; ++failed) {

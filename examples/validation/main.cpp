@@ -244,7 +244,7 @@ int Run(int argc, char** argv) {
       const std::vector<RunSpec> runs = ScenarioRuns(scenario, controllers, log_every);
       const auto it = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.Generated(); });
       const RunSpec& spec = it != runs.end() ? *it : runs.front();
-      fmt::print("{} (vehicle of {}): one thruster at 0 N, the others within their bounds, against tau(t) = T F_trim - w(t):\n",
+      fmt::print("{} (vehicle of {}): one thruster at 0 N, the others within their bounds, against tau(t) = g(0) - w(t):\n",
                  scenario.name, spec.Generated() ? spec.controller.name : spec.vehicle);
       for (const FailureCapacity& f : SingleFailureCapacity(spec)) {
         fmt::print("  {:<6} worst residual {:10.4g} (N, N m) at t = {:5.1f} s  {}\n", f.thruster, f.worst_residual, f.worst_time,

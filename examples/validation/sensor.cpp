@@ -62,10 +62,17 @@ Sensor::Sensor(const Faults& faults, double plant_step)
     if (s.states.size() != s.sigma.size() || s.states.empty() || !(s.rate_hz > 0.0)) {
       throw std::invalid_argument(fmt::format("Sensor(): sensor {} needs one σ per state and a positive rate. Fix: use DefaultSensor()", s.name));
     }
+    for (const int state : s.states) {
+      if (state < 0 || state >= 12) {
+        throw std::invalid_argument(fmt::format("Sensor(): sensor {} reads state {}, not one of the 12 vehicle states [u v w p q r x y z "
+                                                "phi theta psi]. Fix: use indices 0 to 11",
+                                                s.name, state));
+      }
+    }
     const long period = WholeSteps(1.0 / s.rate_hz, plant_step, "period", s.name);
     // Each sensor has its own stream, so adding or retuning one sensor leaves the others' draws.
     sensors_.push_back({s, std::max(1L, period), WholeSteps(s.latency_s + faults.measurement_delay, plant_step, "latency", s.name),
-                        std::mt19937_64(faults.noise_seed ^ (0x9e3779b97f4a7c15ULL * ++k))});
+                        std::mt19937_64(faults.noise_seed ^ (0x9e3779b97f4a7c15ULL * ++k)), std::normal_distribution<double>(0.0, 1.0)});
   }
 }
 
@@ -80,7 +87,7 @@ State Sensor::Measure(long i, const State& truth) {
       const bool lost = std::uniform_real_distribution<double>(0.0, 1.0)(s.rng) < s.spec.dropout;
       for (size_t j = 0; j < s.spec.states.size(); ++j) {
         const int state = s.spec.states[j];
-        const double value = truth(state) + s.spec.sigma[j] * normal_(s.rng);
+        const double value = truth(state) + s.spec.sigma[j] * s.normal(s.rng);
         if (!lost) in_flight_.push_back({i + s.latency_steps, {state, value, s.spec.sigma[j] * s.spec.sigma[j], i}});
       }
     }

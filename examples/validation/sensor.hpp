@@ -27,7 +27,7 @@ struct SensorReading {
 class Sensor {
  public:
   /// Throws std::invalid_argument when the delay, a sensor's period or latency is not a whole
-  /// number of plant steps.
+  /// number of plant steps, or a sensor reads no state or one outside the 12 vehicle states.
   Sensor(const Faults& faults, double plant_step);
 
   /// Called once per plant step i = 0, 1, … with the true vehicle state: what a controller
@@ -51,6 +51,7 @@ class Sensor {
     SensorSpec spec;
     long period_steps, latency_steps;
     std::mt19937_64 rng;
+    std::normal_distribution<double> normal{0.0, 1.0};  ///< its own: a shared one would carry a cached draw across sensors
   };
   struct InFlight {
     long arrives;

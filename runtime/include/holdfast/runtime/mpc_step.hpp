@@ -26,7 +26,8 @@
 ///   rate limit, to within the rate limit of the previous thrust; the warm start and the
 ///   observer memory are forgotten.
 /// - Rate limits (when the spec gives [inputs].rate_limit Δ): the returned thrust satisfies
-///   |F[k] − F[k−1]| ≤ Δ exactly, because stage 0 of the QP is boxed by F[k−1] ± Δ; stage j of
+///   |F[k] − F[k−1]| ≤ Δ exactly (unless run-time bounds, MpcSetInputBounds(), exclude the
+///   reachable set: they win), because stage 0 of the QP is boxed by F[k−1] ± Δ; stage j of
 ///   the plan is boxed by the reachable set F[k−1] ± (j+1)Δ (docs/solver.md, "Rate limits").
 ///   F[k−1] is the thrust this step returned last time (the trim after MpcReset()); a caller
 ///   whose actuators did something else writes it into Workspace::previous_thrust. That value is
