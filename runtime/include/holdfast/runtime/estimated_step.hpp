@@ -37,43 +37,37 @@ template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np
                                      typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust,
                                      EstimatorInfo* estimator_info = nullptr) noexcept {
   using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
-  using Model = EstimatorModel<Scalar, Nx + Nd, Nu, Np>;
-  using Vector = Eigen::Matrix<Scalar, Nx + Nd, 1>;
   EstimatorInfo update = EstimatorUpdate(model, readings, count, estimator);
   const Eigen::Map<const typename Problem::StateVector> x_p(problem.operating_state);
   const Eigen::Map<const typename Problem::InputVector> trim(problem.trim_input);
   Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1> w = Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1>::Zero();
   if constexpr (Np > 0) w = preview.col(0);
-
-  // The state the plan starts from, and the thrust applied until the next sample.
-  Vector start = estimator.estimate;
-  typename Problem::InputVector applied;
-  typename Problem::PreviewMatrix plan_preview = preview;
+  // The step on the estimate the workspace holds (x̂, and d̂ for an offset-free controller).
+  const auto step = [&](const typename Problem::PreviewMatrix& plan_preview) {
+    const typename Problem::StateVector x_hat = x_p + estimator.estimate.template head<Nx>();
+    if constexpr (Nd > 0) {
+      const Eigen::Matrix<Scalar, Nd, 1> d_hat = estimator.estimate.template tail<Nd>();
+      return MpcStepWithEstimate(problem, x_hat, d_hat, x_reference, plan_preview, workspace, thrust);
+    } else {
+      return MpcStep(problem, x_hat, x_reference, plan_preview, workspace, thrust);
+    }
+  };
+  StepInfo info;
+  EstimatorInfo predict;
   if constexpr (ComputationDelay) {
     // The thrust returned last time is applied during [k, k + 1) (the trim after a reset,
-    // sanitised like a rate limit's F[k−1]); the plan starts at k + 1 from the estimate predicted
-    // through it, with the preview from k + 1 on (its last column repeated).
+    // sanitised like a rate limit's F[k−1]): the filter's time update with it comes first, and
+    // the plan starts at k + 1 from that prediction x̂[k+1|k], with the preview from k + 1 on
+    // (its last column repeated).
     detail::SanitisePreviousThrust(problem, workspace);
-    applied = workspace.previous_thrust - trim;
-    if (model.Complete()) {
-      start = typename Model::SquareMap(model.a) * estimator.estimate + typename Model::VectorMap(model.e);
-      if constexpr (Nu > 0) start.noalias() += typename Model::InputMap(model.b) * applied;
-      if constexpr (Np > 0) start.noalias() += typename Model::PreviewMap(model.w) * w;
-    }
-    if constexpr (Np > 0 && N > 1) {
-      plan_preview.template leftCols<N - 1>() = preview.template rightCols<N - 1>();
-    }
-  }
-  const typename Problem::StateVector x_hat = x_p + start.template head<Nx>();
-  StepInfo info;
-  if constexpr (Nd > 0) {
-    const Eigen::Matrix<Scalar, Nd, 1> d_hat = start.template tail<Nd>();
-    info = MpcStepWithEstimate(problem, x_hat, d_hat, x_reference, plan_preview, workspace, thrust);
+    predict = EstimatorPredict(model, typename Problem::InputVector(workspace.previous_thrust - trim), w, estimator);
+    typename Problem::PreviewMatrix plan_preview = preview;
+    if constexpr (Np > 0 && N > 1) plan_preview.template leftCols<N - 1>() = preview.template rightCols<N - 1>();
+    info = step(plan_preview);
   } else {
-    info = MpcStep(problem, x_hat, x_reference, plan_preview, workspace, thrust);
+    info = step(preview);
+    predict = EstimatorPredict(model, typename Problem::InputVector(thrust - trim), w, estimator);
   }
-  if constexpr (!ComputationDelay) applied = thrust - trim;
-  const EstimatorInfo predict = EstimatorPredict(model, applied, w, estimator);
   if (estimator_info != nullptr) {
     update.restarted = update.restarted || predict.restarted;
     if (predict.status != SolveStatus::kConverged) update.status = predict.status;
