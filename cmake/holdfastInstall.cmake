@@ -77,7 +77,7 @@ function(holdfast_install_host)
   # start-up code, the toolchain files and the QEMU instruction-count plugin.
   set(targets ${PROJECT_SOURCE_DIR}/tests/targets)
   set(share_targets ${CMAKE_INSTALL_DATADIR}/holdfast/targets)
-  install(FILES ${targets}/targets.py ${targets}/scenario_steps.cpp ${targets}/footprint.cpp ${targets}/line.hpp
+  install(FILES ${targets}/targets.py ${targets}/scenario_steps.cpp ${targets}/footprint.cpp ${targets}/line.hpp ${targets}/estimator_load.hpp
                 ${targets}/platform.h ${targets}/platform_hosted.c ${targets}/startup_cortex_m.c ${targets}/mps2.ld
           DESTINATION ${share_targets} COMPONENT holdfast_host)
   install(FILES ${targets}/firmware/CMakeLists.txt DESTINATION ${share_targets}/firmware COMPONENT holdfast_host)

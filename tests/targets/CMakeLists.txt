@@ -44,9 +44,11 @@ set(holdfast_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(holdfast_results ${CMAKE_CURRENT_BINARY_DIR}/results)
 
 # Per target: controllers with a test image, and the tools it needs (scripts/setup --cross).
-set(holdfast_controllers_host koch2017 koch2017_float)
-set(holdfast_controllers_m7 koch2017 koch2017_float)   # the M7's FPU does double and float
-set(holdfast_controllers_m4 koch2017_float)            # single-precision FPU: float only
+# The estimator controllers (StepWithReadings' worst case, docs/targets.md) run where their budget
+# is stated: double on the M7, float on the M4 (the host runs them as the reference).
+set(holdfast_controllers_host koch2017 koch2017_float koch2017_estimator koch2017_estimator_float)
+set(holdfast_controllers_m7 koch2017 koch2017_float koch2017_estimator)   # the M7's FPU does double and float
+set(holdfast_controllers_m4 koch2017_float koch2017_estimator_float)      # single-precision FPU: float only
 set(holdfast_controllers_armhf koch2017 koch2017_float)
 set(holdfast_controllers_aarch64 koch2017 koch2017_float)
 set(holdfast_tools_host "")

@@ -18,6 +18,11 @@ def _steps(r, *sets):
     return [s for s in r["steps"] if s["set"] in sets and "instructions" in s]
 
 
+# The worst case of a step: every solve at both caps, and for a controller with an estimator
+# StepWithReadings() at the caps with worst-case readings (target_test.cpp, section 5).
+CAP_SETS = ("cap_stress", "cap_recovery", "cap_estimated")
+
+
 def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance, flags, source, misses=(), skipped=None,
            not_run=()):
     """The document and the list of missed targets (`misses` first: results the run lacks).
@@ -25,7 +30,9 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     (and "float_vs_double") whose checks did not run."""
     misses = list(misses)
     skipped = skipped or {}
-    order = [(t, c) for t in targets for c in ("koch2017", "koch2017_float") if (t, c) in results]
+    controllers = ("koch2017", "koch2017_float", "koch2017_estimator", "koch2017_estimator_float")
+    order = [(t, c) for t in targets for c in controllers if (t, c) in results]
+    order += sorted(k for k in results if k not in order)
     out = []
     w = out.append
     w("# Onboard targets: size, stack, instruction counts, bit-exactness\n")
@@ -58,7 +65,7 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         static_txt = "–" if static is None else (f"{_n(static)}+alloca" if st.get("dynamic") else _n(static))
         unc = _steps(r, "pitch")
         con = _steps(r, "stress", "recovery")
-        cap = _steps(r, "cap_stress", "cap_recovery")
+        cap = _steps(r, *CAP_SETS)
         med = statistics.median(s["instructions"] for s in unc) if unc else None
         cmax = max((s["instructions"] for s in con), default=None)
         kmax = max((s["instructions"] for s in cap), default=None)
@@ -96,7 +103,7 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         r = results[(t, c)]
         unc = _steps(r, "pitch")
         con = _steps(r, "stress", "recovery")
-        cap = _steps(r, "cap_stress", "cap_recovery")
+        cap = _steps(r, *CAP_SETS)
         if not (unc and con and cap):
             continue
         lo, hi = tg.cpi
@@ -113,9 +120,33 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {rng(med)} | {rng(cmax)} | {rng(kmax)} | {at_budget:.2f} | "
           f"{limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} |")
     w("")
+    estimated = [(t, c) for t, c in order if targets[t].clock_mhz and _steps(results[(t, c)], "cap_estimated")]
+    if estimated:
+        w("### Estimator and step\n")
+        w("A controller with an estimator runs `StepWithReadings()` each sample: the estimator's measurement")
+        w("updates, the step, its time update. Its worst case (tests/targets/estimator_load.hpp): every call fuses")
+        w("a full sample of readings (the workspace's `kMaxReadings`, 16) and replays the whole history (`max_delay`")
+        w("time updates, each sample of it full), and every solve runs to both caps; the image checks that each")
+        w("call reached both bounds. The controllers' \"at the caps\" figures above include it; the estimator alone")
+        w("(update + predict, the same readings) is the middle column.\n")
+        w("| target | controller | estimator alone (max) [instructions] | StepWithReadings at the caps (max) [instructions] | "
+          "at the budget CPI [ms] | budget [ms] | verdict |")
+        w("|---|---|---:|---:|---:|---:|---|")
+        for t, c in estimated:
+            tg = targets[t]
+            r = results[(t, c)]
+            alone = max((s["instructions"] for s in _steps(r, "estimator")), default=None)
+            kmax = max(s["instructions"] for s in _steps(r, "cap_estimated"))
+            at_budget = _ms(kmax, tg.clock_mhz, tg.budget_cpi)
+            limit = sample_time * 1e3 * tg.budget_fraction
+            applies = c in tg.budget_controllers
+            verdict = ("met" if at_budget <= limit else "**missed**") if applies else "(no target)"
+            w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {_n(alone)} | {_n(kmax)} | {at_budget:.2f} | "
+              f"{limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} |")
+        w("")
     caps = {}
     for (t, c), r in results.items():
-        cap = [s for s in r["steps"] if s["set"].startswith("cap_")]
+        cap = [s for s in r["steps"] if s["set"] in CAP_SETS]
         if cap:
             caps[c] = (max(s["newton"] for s in cap), max(s["gradient"] for s in cap))
     if caps:

@@ -2,7 +2,9 @@
 // it on the samples of one of its own closed-loop runs (holdfast-validate --target-vectors), in
 // order with its warm start, then every tenth of them again with a tolerance no certificate
 // reaches (every solve to both iteration caps: the worst case), and prints every step for the
-// instruction counts.
+// instruction counts. A controller with an estimator also runs StepWithReadings()'s worst case
+// (estimator_load.hpp) on the first MaxDelay + 6 samples: set cap_estimated, and the estimator's
+// share alone, set estimator.
 //
 // Built with -DHOLDFAST_CONTROLLER=<name> -DHOLDFAST_DESCRIPTOR=<namespace>::Descriptor against the
 // installed runtime and the controller's generated folder. No heap, no exceptions, no stdio.
@@ -19,6 +21,7 @@
 #define HOLDFAST_STRINGIFY(x) HOLDFAST_STRINGIFY2(x)
 #include HOLDFAST_STRINGIFY(HOLDFAST_CONTROLLER/HOLDFAST_CONTROLLER.hpp)
 
+#include "estimator_load.hpp"
 #include "holdfast_scenario_vectors.hpp"
 #include "line.hpp"
 #include "platform.h"
@@ -90,6 +93,38 @@ void CheckFeasible(long k, const D::InputVector& thrust) {
   }
 }
 
+/// 3. The estimator's worst case, for a controller with one (target_test.cpp, section 5).
+template <typename C, bool = holdfast::target_images::HasEstimator<C>::value>
+struct EstimatorSection {
+  static void Run() {}
+};
+
+template <typename C>
+struct EstimatorSection<C, true> {
+  // Static memory, as the controller's workspace; a class member, not a function-local static
+  // (whose guard would need the C++ runtime).
+  static inline holdfast::target_images::WorstCaseEstimator<C> worst;
+
+  static void Run() {
+    const int samples = C::kEstimatorMaxDelay + 6 < sv::kNumSteps ? C::kEstimatorMaxDelay + 6 : sv::kNumSteps;
+    for (int pass = 0; pass < 2; ++pass) {
+      worst.Reset(workspace);
+      for (int k = 0; k < samples; ++k) {
+        const Inputs in = Load(k);
+        holdfast::runtime::EstimatorInfo e;
+        typename C::InputVector thrust;
+        long stack = -1;
+        const auto info = pass == 0 ? worst.Step(in.reference, in.preview, workspace, thrust, e, stack)
+                                    : worst.EstimatorOnly(in.preview, thrust, e, stack);
+        step_stack = stack > step_stack ? stack : step_stack;
+        Report(k, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
+        if (worst.missed() != nullptr) Fail(k, worst.missed());
+        if (pass == 0) CheckFeasible(k, thrust);
+      }
+    }
+  }
+};
+
 }  // namespace
 
 int main() {
@@ -127,6 +162,8 @@ int main() {
     Report(k, "cap", info, thrust);
     CheckFeasible(k, thrust);
   }
+
+  EstimatorSection<D>::Run();
 
   const long stack = hf_stack_high_water();
   if (stack >= 0) Line().Text("# stack_used_bytes ").Int(stack).Emit();

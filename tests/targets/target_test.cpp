@@ -20,6 +20,7 @@
 #define HOLDFAST_STRINGIFY(x) HOLDFAST_STRINGIFY2(x)
 #include HOLDFAST_STRINGIFY(HOLDFAST_CONTROLLER/HOLDFAST_CONTROLLER.hpp)
 
+#include "estimator_load.hpp"
 #include "holdfast_target_vectors.hpp"
 #include "line.hpp"
 #include "platform.h"
@@ -129,6 +130,55 @@ holdfast::runtime::StepInfo MeasuredStep(const ctl::Problem& problem, const Inpu
   return info;
 }
 
+/// 5. A controller with an estimator: StepWithReadings()'s worst case (estimator_load.hpp) on the
+/// recovery recording: every solve at both caps, every call fusing a full sample of readings and
+/// replaying the whole history (set cap_estimated); then the estimator's share alone (set
+/// estimator: iteration fields = readings fused / time updates replayed, "thrust" = the first
+/// entries of the estimate). Each call must reach both bounds.
+template <typename D, bool = holdfast::target_images::HasEstimator<D>::value>
+struct EstimatorSection {
+  static void Run() {}
+};
+
+template <typename D>
+struct EstimatorSection<D, true> {
+  static constexpr int kSamples = D::kEstimatorMaxDelay + 6;  // the first MaxDelay fill the history
+  static_assert(kSamples <= 99, "two-digit labels");
+
+  // Static memory, as the controller's workspace; a class member, not a function-local static
+  // (whose guard would need the C++ runtime).
+  static inline holdfast::target_images::WorstCaseEstimator<D> worst;
+
+  static void Run() {
+    for (int pass = 0; pass < 2; ++pass) {
+      worst.Reset(workspace);
+      for (const tv::Vector& v : tv::kVectors) {
+        if (v.set != tv::Set::kRecovery || worst.sample() >= kSamples) continue;
+        const Inputs in = Load(v);
+        char label[32];
+        std::strcpy(label, pass == 0 ? "est_cap_" : "estimator_");
+        const std::size_t at = std::strlen(label);
+        label[at] = static_cast<char>('0' + worst.sample() / 10);
+        label[at + 1] = static_cast<char>('0' + worst.sample() % 10);
+        label[at + 2] = '\0';
+        holdfast::runtime::EstimatorInfo e;
+        ctl::InputVector thrust;
+        long stack = -1;
+        const auto info = pass == 0 ? worst.Step(in.reference, in.preview, workspace, thrust, e, stack)
+                                    : worst.EstimatorOnly(in.preview, thrust, e, stack);
+        step_stack = stack > step_stack ? stack : step_stack;
+        Report(label, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
+        if (worst.missed() != nullptr) Fail(label, worst.missed());
+        if (pass == 0) {
+          CheckFeasible(label, thrust);
+          if (info.status != SolveStatus::kMaxIterations) Fail(label, "the forced solve did not run to the caps");
+        }
+      }
+      if (worst.sample() < kSamples) Fail("estimator", "fewer recovery vectors than worst-case samples");
+    }
+  }
+};
+
 const char* SetName(tv::Set set) {
   switch (set) {
     case tv::Set::kStress: return "stress";
@@ -208,6 +258,8 @@ int main() {
     if (info.status != SolveStatus::kInvalidInput) Fail("invalid_nan", "a NaN state was not rejected");
     CheckFeasible("invalid_nan", thrust);
   }
+
+  EstimatorSection<ctl::Descriptor>::Run();
 
   const long stack = hf_stack_high_water();
   if (stack >= 0) Line().Text("# stack_used_bytes ").Int(stack).Emit();  // whole program

@@ -77,10 +77,12 @@ TARGETS = {t.name: t for t in [
     Target("host", "host x86-64, scalar Eigen (reference)", None, "host", "", extra_flags="-DEIGEN_DONT_VECTORIZE"),
     Target("m7", "Cortex-M7, FPv5-D16 (mps2-an500)", "arm-none-eabi-cortex-m7.cmake", "qemu-system",
            "arm-none-eabi-", qemu="qemu-system-arm", board="mps2-an500", clock_mhz=480, cpi=(0.6, 1.0),
-           budget_cpi=1.0, budget_fraction=0.1, budget_controllers=("koch2017", "koch2017_float")),
+           budget_cpi=1.0, budget_fraction=0.1,
+           budget_controllers=("koch2017", "koch2017_float", "koch2017_estimator")),
     Target("m4", "Cortex-M4F, FPv4-SP-D16 (mps2-an386)", "arm-none-eabi-cortex-m4.cmake", "qemu-system",
            "arm-none-eabi-", qemu="qemu-system-arm", board="mps2-an386", clock_mhz=168, cpi=(1.2, 1.8),
-           budget_cpi=1.5, budget_fraction=1.0, budget_controllers=("koch2017_float",)),
+           budget_cpi=1.5, budget_fraction=1.0,
+           budget_controllers=("koch2017_float", "koch2017_estimator_float")),
     Target("armhf", "armhf Linux, ARMv7-A VFPv3-D16 (qemu-arm)", "arm-linux-gnueabihf.cmake", "qemu-user",
            "arm-linux-gnueabihf-", qemu="qemu-arm"),
     # NEON on, as a real aarch64 build: Eigen's NEON kernels sum in another order and use fused
@@ -631,14 +633,15 @@ def cmd_skip(a):
 
 # ---------------------------------------------------------------------------------------------
 def source_state():
-    """The commit measured, and the measured sources that differ from it (runtime/, the two controllers)."""
+    """The commit measured, and the measured sources that differ from it (runtime/, the controllers)."""
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     git = ["git", "-C", root]
     try:
         commit = subprocess.run(git + ["rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                                 check=True).stdout.strip()
         dirty = subprocess.run(git + ["status", "--porcelain", "--", "runtime", "generated/koch2017",
-                                      "generated/koch2017_float", "tests/targets", "cmake"],
+                                      "generated/koch2017_float", "generated/koch2017_estimator",
+                                      "generated/koch2017_estimator_float", "tests/targets", "cmake"],
                                capture_output=True, text=True, check=True).stdout.split("\n")
     except (OSError, subprocess.CalledProcessError):
         return None
@@ -776,7 +779,9 @@ def cmd_count(a):
         result["footprint"] = fp
         log(f"  footprint image: flash {fp['flash']} B (controller data {fp['problem_data']} B), RAM {fp['ram']} B "
             f"(workspace {info.get('workspace_bytes')} B); stack per step {info.get('step_stack_bytes')} B")
-    for group, title in (("scenario", "in order, warm start"), ("cap", "every solve at both iteration caps")):
+    for group, title in (("scenario", "in order, warm start"), ("cap", "every solve at both iteration caps"),
+                         ("cap_estimated", "StepWithReadings, worst-case readings, every solve at both caps"),
+                         ("estimator", "the estimator alone (update + predict), worst-case readings")):
         counted = [s_["instructions"] for s_ in steps if s_["set"] == group and "instructions" in s_]
         if not counted:
             continue

@@ -101,6 +101,8 @@ struct EstimatorWorkspace {
   using Matrix = Eigen::Matrix<Scalar, Nx, Nx>;
   using ReadingType = Reading<Scalar>;
   static constexpr int kSlots = MaxDelay + 1;
+  static constexpr int kMaxDelay = MaxDelay;
+  static constexpr int kMaxReadings = MaxReadingsPerSample;  ///< per sample of the history
 
   /// The state of one past sample: its prior (before its readings), its readings, and the
   /// inputs applied from it to the next sample.
@@ -199,8 +201,10 @@ void TimeUpdate(const Model& model, const Vector& x, const Matrix& p, const Inpu
   if constexpr (Model::kInputs > 0) next.prior_mean.noalias() += typename Model::InputMap(model.b) * u;
   if constexpr (Model::kPreviews > 0) next.prior_mean.noalias() += typename Model::PreviewMap(model.w) * w;
   next.prior_mean += typename Model::VectorMap(model.e);
-  const Matrix ap = a * p;
-  next.prior_covariance.noalias() = ap * a.transpose();
+  // Coefficient-based products: Eigen's blocked matrix-matrix kernel (which it picks from a
+  // 12 × 12 product on) keeps a heap fallback for its blocking buffers, linked even when unused.
+  const Matrix ap = a.lazyProduct(p);
+  next.prior_covariance.noalias() = ap.lazyProduct(a.transpose());
   next.prior_covariance += typename Model::SquareMap(model.process_noise);
 }
 
