@@ -6,11 +6,22 @@
 // x_p + x̂ (and d̂, offset-free). Then every estimated state's normalised squared error e²/P must
 // average to 1 (a filter whose Q, A, B or latency handling were wrong would be over- or
 // under-confident), and the loop must hold station.
+//
+// Steady-state or time-varying covariance (docs/spec.md, "[estimator]"): beside the generated
+// filter runs its steady-state counterpart on the same readings, SteadyStateFilter: the gains of
+// the periodic steady state of the same schedule without dropouts (period 10 samples, computed
+// here from the emitted A, Q and the reading variances), applied as constants, with the same
+// replay of late readings on the mean only. It costs Nx per reading and Nx² per sample instead of
+// Nx² and 2 Nx³, but cannot follow a dropout (the gains of the readings fused after a missing one
+// assume it arrived). Measured: the mean squared error of both; the time-varying one must not be
+// worse (it is the optimal linear filter for the readings that did arrive).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -18,6 +29,121 @@
 #include "estimator_controllers.hpp"
 
 namespace {
+
+/// One reading of the test's schedule: which state, its variance, and whether it drops out.
+struct ScheduledReading {
+  int state;
+  double variance;
+};
+
+/// The steady-state filter (file comment): constant gains per phase of the schedule and per
+/// reading, from the periodic Riccati recursion of the schedule without dropouts; late readings
+/// replayed on the mean through the stored inputs, as the time-varying filter replays them.
+class SteadyStateFilter {
+ public:
+  using Matrix = Eigen::MatrixXd;
+  using Vector = Eigen::VectorXd;
+
+  /// schedule[φ]: the readings of a sample of phase φ = k mod period, in the order they are fused.
+  SteadyStateFilter(const Matrix& a, const Matrix& q, const Matrix& p0, std::vector<std::vector<ScheduledReading>> schedule, int max_delay)
+      : a_(a), schedule_(std::move(schedule)), max_delay_(max_delay) {
+    const int period = static_cast<int>(schedule_.size());
+    gains_.assign(static_cast<std::size_t>(period), {});
+    Matrix p = p0;
+    for (int cycle = 0; cycle < 400; ++cycle) {  // 4000 samples: converged to rounding
+      for (int phase = 0; phase < period; ++phase) {
+        auto& gains = gains_[static_cast<std::size_t>(phase)];
+        gains.clear();
+        for (const ScheduledReading& r : schedule_[static_cast<std::size_t>(phase)]) {
+          const Vector pi = p.col(r.state);
+          const double s = pi(r.state) + r.variance;
+          gains.push_back(pi / s);
+          p -= pi * pi.transpose() / s;
+        }
+        p = a * p * a.transpose() + q;
+        p = 0.5 * (p + p.transpose()).eval();
+      }
+    }
+  }
+
+  /// A reading: the sample it was taken at, its position in that phase's schedule, its value.
+  struct Entry {
+    int slot_sample;
+    int position;  // in the schedule of its phase
+    double value;
+  };
+
+  void Reset(const Vector& x0) {
+    history_.clear();
+    history_.push_back({0, x0, {}, Vector::Zero(x0.size())});
+    estimate_ = x0;
+  }
+
+  /// Fuses the readings that arrived (each: the sample it was taken at, its position in that
+  /// phase's schedule, its value); the estimate of the current sample is then estimate().
+  void Update(const std::vector<Entry>& arrived) {
+    int oldest = -1;
+    for (const Entry& e : arrived) {
+      Slot& slot = SlotOf(e.slot_sample);
+      slot.readings.push_back(e);
+      oldest = std::max(oldest, history_.back().sample - e.slot_sample);
+    }
+    if (oldest < 0) return;
+    const int first = static_cast<int>(history_.size()) - 1 - oldest;
+    Vector x;
+    for (int h = first; h < static_cast<int>(history_.size()); ++h) {
+      Slot& slot = history_[static_cast<std::size_t>(h)];
+      if (h > first) {
+        const Slot& previous = history_[static_cast<std::size_t>(h - 1)];
+        slot.prior = a_ * x + previous.drive;
+      }
+      x = slot.prior;
+      // In the order of the schedule: a reading that dropped out is skipped, the others keep
+      // their no-dropout gains.
+      const auto& gains = gains_[static_cast<std::size_t>(slot.sample % static_cast<int>(gains_.size()))];
+      const auto& order = schedule_[static_cast<std::size_t>(slot.sample % static_cast<int>(schedule_.size()))];
+      for (std::size_t position = 0; position < order.size(); ++position) {
+        for (const Entry& e : slot.readings) {
+          if (e.position == static_cast<int>(position)) x += gains[position] * (e.value - x(order[position].state));
+        }
+      }
+    }
+    estimate_ = x;
+  }
+
+  /// After the sample's input: `drive` = B u + W w + e, applied from this sample to the next.
+  void Predict(const Vector& drive) {
+    Slot& current = history_.back();
+    current.drive = drive;
+    history_.push_back({current.sample + 1, a_ * estimate_ + drive, {}, Vector::Zero(drive.size())});
+    if (static_cast<int>(history_.size()) > max_delay_ + 1) history_.erase(history_.begin());
+    estimate_ = history_.back().prior;
+  }
+
+  [[nodiscard]] const Vector& estimate() const { return estimate_; }
+
+ private:
+  struct Slot {
+    int sample;
+    Vector prior;
+    std::vector<Entry> readings;
+    Vector drive;  // B u + W w + e from this sample to the next
+  };
+  Slot& SlotOf(int sample) {
+    for (Slot& slot : history_) {
+      if (slot.sample == sample) return slot;
+    }
+    FAIL("reading older than the history");
+    return history_.back();
+  }
+
+  Matrix a_;
+  std::vector<std::vector<ScheduledReading>> schedule_;
+  std::vector<std::vector<Vector>> gains_;
+  int max_delay_;
+  std::vector<Slot> history_;
+  Vector estimate_;
+};
 
 template <typename D>
 void CheckConsistency() {
@@ -58,9 +184,31 @@ void CheckConsistency() {
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(nx);
   truth(ix) = 0.1;  // start 10 cm off station, the estimate at 0
   struct Pending {
-    int taken, arrives;
+    int taken, arrives, position;
     holdfast::runtime::Reading<Scalar> reading;
   };
+  // The schedule of the readings below, per phase of the 10-sample period, for the steady-state
+  // filter: the order in which they are taken is the order in which both filters fuse them.
+  constexpr double kAngle = 0.0087, kRate = 0.002, kVelocity = 0.02, kDepth = 0.01, kFix = 0.05;
+  std::vector<std::vector<ScheduledReading>> schedule(10);
+  for (int phase = 0; phase < 10; ++phase) {
+    auto& readings = schedule[static_cast<std::size_t>(phase)];
+    for (int i = 0; i < D::kNumVehicleStates; ++i) {
+      const std::string unit = D::kStateUnits[i];
+      if (unit == "rad") readings.push_back({i, kAngle * kAngle});
+      if (unit == "rad/s") readings.push_back({i, kRate * kRate});
+      if (unit == "m/s" && phase % 2 == 0) readings.push_back({i, kVelocity * kVelocity});
+    }
+    if (phase % 2 == 0) readings.push_back({iz, kDepth * kDepth});
+    if (phase % 5 == 0) {
+      readings.push_back({ix, kFix * kFix});
+      readings.push_back({iy, kFix * kFix});
+    }
+  }
+  const Eigen::VectorXd p0 = load(m.initial_variance, nx, 1);
+  SteadyStateFilter steady(a, q, Eigen::MatrixXd(p0.asDiagonal()), schedule, D::kEstimatorMaxDelay);
+  steady.Reset(Eigen::VectorXd::Zero(nx));
+  Eigen::VectorXd error_sq_time_varying = Eigen::VectorXd::Zero(nx), error_sq_steady = Eigen::VectorXd::Zero(nx);
   std::vector<Pending> pending;
   constexpr int kSamples = 20000, kBurnIn = 100;
   std::vector<double> nees(nx, 0.0);
@@ -68,27 +216,31 @@ void CheckConsistency() {
   int fused = 0;
   for (int k = 0; k < kSamples; ++k) {
     // Readings taken now, each with its noise; the fix arrives 3 samples late.
-    auto read = [&](int i, double sigma, int delay) {
-      pending.push_back({k, k + delay, {i, Scalar(truth(i) + sigma * normal(rng)), Scalar(sigma * sigma), 0}});
+    int position = 0;  // in the schedule of this sample's phase, dropped readings included
+    auto read = [&](int i, double sigma, int delay, bool present = true) {
+      if (present) pending.push_back({k, k + delay, position, {i, Scalar(truth(i) + sigma * normal(rng)), Scalar(sigma * sigma), 0}});
+      ++position;
     };
     for (int i = 0; i < D::kNumVehicleStates; ++i) {
       const std::string unit = D::kStateUnits[i];
-      if (unit == "rad") read(i, 0.0087, 0);
-      if (unit == "rad/s") read(i, 0.002, 0);
-      if (unit == "m/s" && k % 2 == 0 && uniform(rng) > 0.2) read(i, 0.02, 0);
+      if (unit == "rad") read(i, kAngle, 0);
+      if (unit == "rad/s") read(i, kRate, 0);
+      if (unit == "m/s" && k % 2 == 0) read(i, kVelocity, 0, uniform(rng) > 0.2);  // 20 % dropouts
     }
-    if (k % 2 == 0) read(iz, 0.01, 0);
+    if (k % 2 == 0) read(iz, kDepth, 0);
     if (k % 5 == 0) {
-      read(ix, 0.05, 3);
-      read(iy, 0.05, 3);
+      read(ix, kFix, 3);
+      read(iy, kFix, 3);
     }
     // Hand over what arrives at this sample, each reading with its age.
     std::vector<holdfast::runtime::Reading<Scalar>> arriving;
+    std::vector<SteadyStateFilter::Entry> arriving_steady;
     std::vector<Pending> later;
     for (Pending& r : pending) {
       if (r.arrives == k) {
         r.reading.age = k - r.taken;
         arriving.push_back(r.reading);
+        arriving_steady.push_back({r.taken, r.position, double(r.reading.value)});
       } else {
         later.push_back(r);
       }
@@ -97,10 +249,13 @@ void CheckConsistency() {
     const holdfast::runtime::EstimatorInfo info = holdfast::runtime::EstimatorUpdate(m, arriving.data(), static_cast<int>(arriving.size()), ws);
     REQUIRE(info.status == holdfast::runtime::SolveStatus::kConverged);
     fused += info.fused;
+    steady.Update(arriving_steady);
     if (k >= kBurnIn) {
       for (int i = 0; i < nx; ++i) {
         const double err = double(ws.estimate(i)) - truth(i);
         nees[static_cast<size_t>(i)] += err * err / double(ws.covariance(i, i));
+        error_sq_time_varying(i) += err * err;
+        error_sq_steady(i) += std::pow(steady.estimate()(i) - truth(i), 2);
       }
       error_x_sq += std::pow(double(ws.estimate(ix)) - truth(ix), 2);
       position_sq += truth(ix) * truth(ix);
@@ -120,7 +275,9 @@ void CheckConsistency() {
     const Eigen::Matrix<Scalar, nu, 1> du = thrust - trim;
     Eigen::VectorXd noise(nx);
     for (int i = 0; i < nx; ++i) noise(i) = normal(rng);
-    truth = a * truth + b * du.template cast<double>() + w * wk.template cast<double>() + e + q_root * noise;
+    const Eigen::VectorXd drive = b * du.template cast<double>() + w * wk.template cast<double>() + e;
+    steady.Predict(drive);
+    truth = a * truth + drive + q_root * noise;
   }
   const double samples = kSamples - kBurnIn;
   std::string report;
@@ -141,6 +298,24 @@ void CheckConsistency() {
     pooled += nees[static_cast<size_t>(i)] / samples / nx;
   }
   MESSAGE(std::string(D::kName), ": pooled mean e^2/P ", pooled);
+
+  // Steady-state against time-varying: the mean squared error of each state, as a ratio.
+  std::string ratios;
+  double worst_ratio = 1e300, sum_ratio = 0.0;
+  for (int i = 0; i < nx; ++i) {
+    const double ratio = error_sq_steady(i) / error_sq_time_varying(i);
+    ratios += " " + name(i) + " " + std::to_string(ratio);
+    worst_ratio = std::min(worst_ratio, ratio);
+    sum_ratio += ratio / nx;
+  }
+  MESSAGE(std::string(D::kName), ": steady-state gains / time-varying covariance, mean squared error per state:", ratios,
+          "; mean ", sum_ratio);
+  // The time-varying filter is the optimal linear one for the readings that arrived: it may not
+  // lose to the constant gains beyond the sampling noise of 19 900 correlated samples (the
+  // states read every sample without dropouts, whose gains are the same, come out at 1 ± 3e-4;
+  // seed 2026: mean 1.0022, 1.0030, 1.0142 for the three controllers, positions up to 1.14).
+  CHECK(worst_ratio > 0.99);
+  CHECK(sum_ratio > 0.999);
   CHECK(pooled > 0.90);
   CHECK(pooled < 1.10);
   CHECK(std::sqrt(error_x_sq / samples) < 0.05);  // better than the 5 cm fix alone

@@ -196,13 +196,15 @@ void FuseSlot(const Model& model, Slot& slot, Vector& x, Matrix& p, EstimatorInf
 /// The prior of the next sample from the posterior (x, P) and the inputs applied in between.
 template <typename Model, typename Vector, typename Matrix, typename Input, typename Preview, typename Slot>
 void TimeUpdate(const Model& model, const Vector& x, const Matrix& p, const Input& u, const Preview& w, Slot& next) noexcept {
+  // Coefficient-based products throughout: Eigen's blocked matrix-matrix kernel (which it picks
+  // from a 12 × 12 product on) keeps a heap fallback for its blocking buffers, linked even when
+  // unused, and GCC 12 misreads the loop bounds of its matrix-vector kernel for some fixed sizes
+  // (a false -Waggressive-loop-optimizations in float at 20 states).
   const typename Model::SquareMap a(model.a);
-  next.prior_mean.noalias() = a * x;
-  if constexpr (Model::kInputs > 0) next.prior_mean.noalias() += typename Model::InputMap(model.b) * u;
-  if constexpr (Model::kPreviews > 0) next.prior_mean.noalias() += typename Model::PreviewMap(model.w) * w;
+  next.prior_mean.noalias() = a.lazyProduct(x);
+  if constexpr (Model::kInputs > 0) next.prior_mean.noalias() += typename Model::InputMap(model.b).lazyProduct(u);
+  if constexpr (Model::kPreviews > 0) next.prior_mean.noalias() += typename Model::PreviewMap(model.w).lazyProduct(w);
   next.prior_mean += typename Model::VectorMap(model.e);
-  // Coefficient-based products: Eigen's blocked matrix-matrix kernel (which it picks from a
-  // 12 × 12 product on) keeps a heap fallback for its blocking buffers, linked even when unused.
   const Matrix ap = a.lazyProduct(p);
   next.prior_covariance.noalias() = ap.lazyProduct(a.transpose());
   next.prior_covariance += typename Model::SquareMap(model.process_noise);
