@@ -235,21 +235,14 @@ FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::st
       k.failed_thruster_name = name;
     }
   }
+  k.failure_known = r.Bool(table, where, "failure_known", false, "write failure_known = true");
   if (table.get("failure_known") != nullptr) {
-    const toml::node* node = table.get("failure_known");
-    if (!node->is_boolean()) r.Fail(where + ".failure_known", "expected true or false", "write failure_known = true");
-    k.failure_known = *node->value<bool>();
     if (k.failure_known && !k.fail_thruster) {
       r.Fail(where + ".failure_known", "no failed thruster to know of", "add failed_thruster = \"random\" (or a name), or drop failure_known");
     }
   }
-  if (const toml::node* node = table.get("computation_delay")) {
-    if (!node->is_boolean()) {
-      r.Fail(where + ".computation_delay", "expected true or false",
-             "write computation_delay = true to apply every generated controller's thrust one sample late");
-    }
-    k.computation_delay = *node->value<bool>();
-  }
+  k.computation_delay = r.Bool(table, where, "computation_delay", false,
+                               "write computation_delay = true to apply every generated controller's thrust one sample late");
   if (const toml::node* node = table.get("sensors")) {
     k.sensors = ReadSensors(r, *node, where + ".sensors");
     if (table.get("noise") != nullptr || table.get("noise_period") != nullptr) {

@@ -61,6 +61,13 @@ class Reader {
     return value;
   }
 
+  bool Bool(const toml::table& table, const std::string& where, const char* key, bool fallback, const char* fix) const {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return fallback;
+    if (!node->is_boolean()) Fail(fmt::format("{}.{}", where, key), "expected true or false", fix);
+    return *node->value<bool>();
+  }
+
   std::string String(const toml::table& table, const std::string& where, const char* key, const char* fix) const {
     const toml::node* node = table.get(key);
     const std::string field = fmt::format("{}.{}", where, key);

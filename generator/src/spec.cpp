@@ -115,6 +115,15 @@ class SpecReader {
     return static_cast<long>(*node->value<int64_t>());
   }
 
+  /// A boolean key: `fallback` when absent, else true or false (anything else is refused).
+  bool Bool(const toml::table* table, const std::string& table_name, const std::string& key, bool fallback,
+            const std::string& fix) const {
+    const toml::node* node = table ? table->get(key) : nullptr;
+    if (node == nullptr) return fallback;
+    if (!node->is_boolean()) Fail(path_, Field(table_name, key), fmt::format("expected true or false, got {}", Describe(*node)), fix);
+    return *node->value<bool>();
+  }
+
   /// A vector over named signals: a number (all entries), an array of `size` numbers, or a
   /// table keyed by signal names (missing names take `missing`).
   Eigen::VectorXd SignalVector(const toml::node& node, const std::string& field, const std::vector<Signal>& signals,
@@ -474,13 +483,8 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
       Fail(path, "[estimator].gate", fmt::format("must be 0 (no gate) or at least 1 standard deviation, got {}", spec.estimator_gate),
            "use e.g. 5.0, or 0 to fuse every reading");
     }
-    if (const toml::node* node = est->get("computation_delay")) {
-      if (!node->is_boolean()) {
-        Fail(path, "[estimator].computation_delay", "expected true or false",
-             "write computation_delay = true when the thrust computed at a sample is applied at the next one");
-      }
-      spec.estimator_computation_delay = *node->value<bool>();
-    }
+    spec.estimator_computation_delay = r.Bool(est, "estimator", "computation_delay", false,
+                                              "write computation_delay = true when the thrust computed at a sample is applied at the next one");
   }
 
   // [solver]
@@ -498,11 +502,9 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   if (gradient_given && (gradient < 0 || gradient > kMaxSolverIterations)) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 300, or leave it out (derived from the problem)");
   spec.max_newton_iterations = static_cast<int>(newton);
   spec.max_gradient_iterations = static_cast<int>(gradient);
-  if (solver && solver->get("accept_float_rounding")) {
-    const toml::node* node = solver->get("accept_float_rounding");
-    if (!node->is_boolean()) Fail(path, "[solver].accept_float_rounding", "expected true or false", "write accept_float_rounding = true");
-    spec.accept_float_rounding = *node->value<bool>();
-    if (spec.scalar != ScalarType::kFloat) Fail(path, "[solver].accept_float_rounding", "only for scalar = \"float\"", "remove it (a double controller has no float rounding)");
+  spec.accept_float_rounding = r.Bool(solver, "solver", "accept_float_rounding", false, "write accept_float_rounding = true");
+  if (solver && solver->get("accept_float_rounding") && spec.scalar != ScalarType::kFloat) {
+    Fail(path, "[solver].accept_float_rounding", "only for scalar = \"float\"", "remove it (a double controller has no float rounding)");
   }
   spec.tolerance = r.Number(solver, "solver", "tolerance", &default_tolerance, "give a tolerance in input units, e.g. 1e-6");
   if (!(spec.tolerance > 0.0)) Fail(path, "[solver].tolerance", fmt::format("must be positive, got {}", spec.tolerance), "use e.g. 1e-6");
