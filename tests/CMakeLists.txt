@@ -34,3 +34,10 @@ foreach(dir models generator runtime generated examples targets fuzz)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every mutation of tests/mutations.toml still applies to the current code (scripts/mutate
+# --check: no build); the mutations themselves run in scripts/test's third stage.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME mutations_apply COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutate --check)
+endif()
