@@ -338,5 +338,6 @@ float controllers), `arm-none-eabi-cortex-m4.cmake` (`-mcpu=cortex-m4 -mfpu=fpv4
 controllers: double is software there), `arm-linux-gnueabihf.cmake`, `aarch64-linux-gnu.cmake`. The bare-metal
 ones compile C++ with `-fno-exceptions -fno-rtti -fno-threadsafe-statics`, sections for `--gc-sections`,
 `-fno-math-errno`, and link C++ executables with `arm-none-eabi-gcc` (the 1.6 GB libstdc++ for newlib is not
-needed). `examples/firmware_consumer/` is a minimal consumer.
+needed). `examples/firmware_consumer/` is a minimal consumer: `main.cpp` steps on a measured state,
+`estimator_main.cpp` on sensor readings (`StepWithReadings()`, and the filter alone for a controller of one's own).
 """

@@ -612,13 +612,13 @@ def cmd_consumer(a):
     run([CMAKE, "-S", a.source, "-B", a.build, *generator, "-DCMAKE_BUILD_TYPE=Release",
          f"-DCMAKE_PREFIX_PATH={a.prefix}"], stdout=subprocess.DEVNULL)
     run([CMAKE, "--build", a.build, "-j", JOBS])
-    exe = os.path.join(a.build, "firmware_consumer")
-    p = subprocess.run([exe], capture_output=True, text=True, timeout=60)
-    log(p.stdout.strip())
-    if p.returncode != 0:
-        log(f"FAIL firmware_consumer: exit status {p.returncode}\n{p.stderr}")
-        return 1
-    log("PASS firmware_consumer built against the installed package and ran")
+    for name in ("firmware_consumer", "firmware_consumer_estimator"):
+        p = subprocess.run([os.path.join(a.build, name)], capture_output=True, text=True, timeout=60)
+        log(p.stdout.strip())
+        if p.returncode != 0:
+            log(f"FAIL {name}: exit status {p.returncode}\n{p.stderr}")
+            return 1
+        log(f"PASS {name} built against the installed package and ran")
     return 0
 
 
