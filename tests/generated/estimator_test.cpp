@@ -30,7 +30,8 @@
 
 namespace {
 
-/// One reading of the test's schedule: which state, its variance, and whether it drops out.
+/// One reading of the test's schedule: which state, and its variance (a dropout is a reading of
+/// the schedule that did not arrive).
 struct ScheduledReading {
   int state;
   double variance;

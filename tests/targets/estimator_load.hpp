@@ -3,14 +3,19 @@
 // (target_test.cpp, scenario_steps.cpp, footprint.cpp; docs/targets.md, "Estimator and step").
 //
 // EstimatorUpdate()'s work is bounded by its workspace: in one call it replays at most MaxDelay
-// time updates and fuses at most (MaxDelay + 1) · MaxReadings readings (every sample of the
-// history full). WorstCaseReadings() writes the readings of one call that reach both bounds
-// once MaxDelay such calls have filled the history: MaxReadings − 1 readings at age 0 and one
-// at age MaxDelay (whose sample held MaxReadings − 1 and is full after it; the first MaxDelay
-// calls, which fill the history, get only the MaxReadings − 1 of age 0), so that the call
-// fuses the newest sample's readings and replays the whole history. Each reading is within
-// 5 mm (or 5 mrad, 5 mm/s) of the estimate, so that no gate drops one, and the data depend
-// only on the estimate: the same bits on every target.
+// time updates and fuses at most (MaxDelay + 1) · MaxReadings readings, and the step's by its
+// iteration caps. The worst-case sequence reaches both (R = MaxReadings, D = MaxDelay):
+//   - the samples k ≡ 0 (mod D + 1) take R − 1 readings of their own, every other sample R;
+//   - a sample k ≡ D (mod D + 1), from k = D on, also brings one reading taken D samples ago,
+//     which fills that sample (R − 1 + 1): the call replays the whole history, all D + 1 samples
+//     of it full, (D + 1) · R fusions and D time updates (R + 1 readings in the call);
+//   - the readings of the current sample are the state of a recorded closed-loop run (the
+//     recovery from a large offset) within ±5 mm or mrad, so the estimate follows it and every
+//     step's QP is as hard as the recording's; the late one is within 5 mm of the prior of the
+//     sample it belongs to, so that no gate drops it. The data depend only on the recording and
+//     the filter's own state: the same bits on every target.
+// WorstCaseEstimator checks each call: every reading fused, and on the filling calls the whole
+// history replayed and every sample of it full.
 #include <limits>
 #include <type_traits>
 
@@ -25,26 +30,37 @@ struct HasEstimator : std::false_type {};
 template <typename D>
 struct HasEstimator<D, std::void_t<decltype(D::kHasEstimator)>> : std::bool_constant<D::kHasEstimator> {};
 
-/// Readings one WorstCaseReadings() call writes.
+/// Readings one WorstCaseReadings() call writes at most.
 template <typename D>
-inline constexpr int kWorstCaseReadings = D::EstimatorWorkspace::kMaxReadings;
+inline constexpr int kWorstCaseReadings = D::EstimatorWorkspace::kMaxReadings + (D::EstimatorWorkspace::kMaxDelay > 0 ? 1 : 0);
 
-/// Writes kWorstCaseReadings<D> readings for call `sample` into `out`; returns their number.
+/// Whether call `sample` of the sequence is one that replays the full history.
 template <typename D>
-int WorstCaseReadings(const typename D::EstimatorWorkspace& estimator, int sample, typename D::Reading* out) noexcept {
-  using Scalar = typename D::Scalar;
-  constexpr int kReadings = D::EstimatorWorkspace::kMaxReadings;
+constexpr bool FillsHistory(int sample) noexcept {
   constexpr int kDelay = D::EstimatorWorkspace::kMaxDelay;
-  constexpr int kFresh = kDelay > 0 ? kReadings - 1 : kReadings;
+  return kDelay > 0 && sample >= kDelay && sample % (kDelay + 1) == kDelay;
+}
+
+/// Writes the readings of call `sample` into `out` (at most kWorstCaseReadings<D>); `state` is
+/// the recorded state of this sample relative to the operating point. Returns their number.
+template <typename D>
+int WorstCaseReadings(const typename D::EstimatorWorkspace& estimator, int sample, const typename D::StateVector& state,
+                      typename D::Reading* out) noexcept {
+  using Scalar = typename D::Scalar;
+  using Workspace = typename D::EstimatorWorkspace;
+  constexpr int kReadings = Workspace::kMaxReadings;
+  constexpr int kDelay = Workspace::kMaxDelay;
+  const int own = kDelay > 0 && sample % (kDelay + 1) == 0 ? kReadings - 1 : kReadings;
   int n = 0;
-  for (int m = 0; m < kFresh; ++m) {
+  for (int m = 0; m < own; ++m) {
     const int i = (sample + m) % D::kNumStates;
     const Scalar offset = Scalar(m % 2 == 0 ? 0.005 : -0.005);
-    out[n++] = typename D::Reading{i, estimator.estimate(i) + offset, Scalar(1e-4), 0};
+    out[n++] = typename D::Reading{i, state(i) + offset, Scalar(1e-4), 0};
   }
-  if (kDelay > 0 && sample >= kDelay) {  // the history is full: one reading for its oldest sample
+  if (FillsHistory<D>(sample)) {
     const int i = sample % D::kNumStates;
-    out[n++] = typename D::Reading{i, estimator.estimate(i) + Scalar(0.005), Scalar(1e-4), kDelay};
+    const auto& oldest = estimator.slots[(estimator.head - kDelay + Workspace::kSlots) % Workspace::kSlots];
+    out[n++] = typename D::Reading{i, oldest.prior_mean(i) + Scalar(0.005), Scalar(1e-4), kDelay};
   }
   return n;
 }
@@ -65,16 +81,20 @@ class WorstCaseEstimator {
     capped_.hessian_norm = Scalar(0);  // no rounding term: no certificate may end the search as rounding-dominated
   }
 
-  void Reset(typename D::Workspace& workspace) noexcept {
+  /// From a reset at `state` (relative to the operating point: the recording's first sample).
+  void Reset(typename D::Workspace& workspace, const typename D::StateVector& state) noexcept {
     D::Reset(workspace);
-    runtime::EstimatorReset(D::estimator_model(), decltype(estimator_.estimate)::Zero(), estimator_);
+    typename D::EstimatorWorkspace::Vector mean = D::EstimatorWorkspace::Vector::Zero();
+    mean.template head<D::kNumStates>() = state;
+    runtime::EstimatorReset(D::estimator_model(), mean, estimator_);
     sample_ = 0;
   }
 
-  runtime::StepInfo Step(const typename D::StateVector& reference, const typename D::PreviewMatrix& preview,
-                         typename D::Workspace& workspace, typename D::InputVector& thrust, runtime::EstimatorInfo& e,
-                         long& stack) noexcept {
-    const int count = Readings();
+  /// One sample on the recorded `state` (relative to the operating point).
+  runtime::StepInfo Step(const typename D::StateVector& state, const typename D::StateVector& reference,
+                         const typename D::PreviewMatrix& preview, typename D::Workspace& workspace, typename D::InputVector& thrust,
+                         runtime::EstimatorInfo& e, long& stack) noexcept {
+    const int count = Readings(state);
     hf_stack_mark();
     hf_marker_begin();
     const runtime::StepInfo info = runtime::EstimatedStep<D::kComputationDelay>(capped_, D::estimator_model(), readings_, count,
@@ -87,9 +107,9 @@ class WorstCaseEstimator {
 
   /// The "thrust" it leaves is the first entries of the estimate, its StepInfo the readings fused
   /// (newton_iterations) and the time updates replayed (gradient_iterations).
-  runtime::StepInfo EstimatorOnly(const typename D::PreviewMatrix& preview, typename D::InputVector& first_entries,
-                                  runtime::EstimatorInfo& e, long& stack) noexcept {
-    const int count = Readings();
+  runtime::StepInfo EstimatorOnly(const typename D::StateVector& state, const typename D::PreviewMatrix& preview,
+                                  typename D::InputVector& first_entries, runtime::EstimatorInfo& e, long& stack) noexcept {
+    const int count = Readings(state);
     hf_stack_mark();
     hf_marker_begin();
     e = runtime::EstimatorUpdate(D::estimator_model(), readings_, count, estimator_);
@@ -108,17 +128,26 @@ class WorstCaseEstimator {
     return info;
   }
 
-  /// Null when the last call reached both bounds (every reading fused, and once the history is
-  /// full the whole history replayed), else what it missed.
+  /// Null when the last call reached its bounds (every reading fused; on a filling call the
+  /// whole history replayed with (MaxDelay + 1) · MaxReadings readings in it), else what it missed.
   [[nodiscard]] const char* missed() const noexcept { return missed_; }
   [[nodiscard]] int sample() const noexcept { return sample_; }
 
  private:
-  int Readings() noexcept { return WorstCaseReadings<D>(estimator_, sample_, readings_); }
+  int Readings(const typename D::StateVector& state) noexcept { return WorstCaseReadings<D>(estimator_, sample_, state, readings_); }
   void Close(const runtime::EstimatorInfo& e, int count) noexcept {
+    using Workspace = typename D::EstimatorWorkspace;
     missed_ = nullptr;
     if (e.fused != count || e.rejected_invalid + e.rejected_late + e.rejected_gate != 0) missed_ = "a worst-case reading was not fused";
-    if (sample_ >= kDelay && e.replayed_samples != kDelay) missed_ = "the worst case did not replay the whole history";
+    if (FillsHistory<D>(sample_)) {
+      // After the call's prediction the oldest sample's slot is the new, empty current one; the
+      // D others must be full (the oldest one was: its R − 1 own readings, checked at its call,
+      // and the late one, fused now).
+      int held = 0;
+      for (const auto& slot : estimator_.slots) held += slot.count;
+      if (e.replayed_samples != kDelay) missed_ = "the worst case did not replay the whole history";
+      if (held != kDelay * Workspace::kMaxReadings) missed_ = "the worst case did not fill every sample of the history";
+    }
     ++sample_;
   }
 

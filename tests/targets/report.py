@@ -124,24 +124,29 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     if estimated:
         w("### Estimator and step\n")
         w("A controller with an estimator runs `StepWithReadings()` each sample: the estimator's measurement")
-        w("updates, the step, its time update. Its worst case (tests/targets/estimator_load.hpp): every call fuses")
-        w("a full sample of readings (the workspace's `kMaxReadings`, 16) and replays the whole history (`max_delay`")
-        w("time updates, each sample of it full), and every solve runs to both caps; the image checks that each")
-        w("call reached both bounds. The controllers' \"at the caps\" figures above include it; the estimator alone")
-        w("(update + predict, the same readings) is the middle column.\n")
-        w("| target | controller | estimator alone (max) [instructions] | StepWithReadings at the caps (max) [instructions] | "
-          "at the budget CPI [ms] | budget [ms] | verdict |")
-        w("|---|---|---:|---:|---:|---:|---|")
+        w("updates, the step, its time update. Its worst case (tests/targets/estimator_load.hpp): every solve at")
+        w("both caps on a recorded recovery from a large offset (the readings follow it, so the QPs are as hard as")
+        w("the recording's: the same active-set iterations), and every (max_delay + 1)-th call a late reading that")
+        w("makes the filter replay its whole history with every sample of it full (16 readings each, the")
+        w("workspace's `kMaxReadings`); the image checks that these calls reached both bounds. The two worst cases")
+        w("fall on different calls, so the budget is checked on their sum: the step at the caps (the largest of")
+        w("every capped set) plus the estimator alone (update + predict on the filling calls' readings).\n")
+        w("| target | controller | estimator alone (max) | StepWithReadings at the caps (max) | bound: step at the caps + estimator | "
+          "bound at the budget CPI [ms] | budget [ms] | verdict |")
+        w("|---|---|---:|---:|---:|---:|---:|---|")
         for t, c in estimated:
             tg = targets[t]
             r = results[(t, c)]
-            alone = max((s["instructions"] for s in _steps(r, "estimator")), default=None)
-            kmax = max(s["instructions"] for s in _steps(r, "cap_estimated"))
-            at_budget = _ms(kmax, tg.clock_mhz, tg.budget_cpi)
+            alone = max((s["instructions"] for s in _steps(r, "estimator")), default=0)
+            measured = max(s["instructions"] for s in _steps(r, "cap_estimated"))
+            bound = max(s["instructions"] for s in _steps(r, *CAP_SETS)) + alone
+            at_budget = _ms(bound, tg.clock_mhz, tg.budget_cpi)
             limit = sample_time * 1e3 * tg.budget_fraction
             applies = c in tg.budget_controllers
             verdict = ("met" if at_budget <= limit else "**missed**") if applies else "(no target)"
-            w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {_n(alone)} | {_n(kmax)} | {at_budget:.2f} | "
+            if applies and at_budget > limit:
+                misses.append(f"{t} {c}: {at_budget:.1f} ms for the step at the caps plus the estimator > {limit:.1f} ms")
+            w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {_n(alone)} | {_n(measured)} | {_n(bound)} | {at_budget:.2f} | "
               f"{limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} |")
         w("")
     caps = {}

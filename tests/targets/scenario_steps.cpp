@@ -3,8 +3,8 @@
 // order with its warm start, then every tenth of them again with a tolerance no certificate
 // reaches (every solve to both iteration caps: the worst case), and prints every step for the
 // instruction counts. A controller with an estimator also runs StepWithReadings()'s worst case
-// (estimator_load.hpp) on the first MaxDelay + 6 samples: set cap_estimated, and the estimator's
-// share alone, set estimator.
+// (estimator_load.hpp) on the first 2 (MaxDelay + 1) samples: set cap_estimated, and the
+// estimator's share alone, set estimator.
 //
 // Built with -DHOLDFAST_CONTROLLER=<name> -DHOLDFAST_DESCRIPTOR=<namespace>::Descriptor against the
 // installed runtime and the controller's generated folder. No heap, no exceptions, no stdio.
@@ -105,17 +105,28 @@ struct EstimatorSection<C, true> {
   // (whose guard would need the C++ runtime).
   static inline holdfast::target_images::WorstCaseEstimator<C> worst;
 
+  static typename C::StateVector Deviation(const Inputs& in) {
+    return in.state - Eigen::Map<const typename C::StateVector>(C::problem().operating_state);
+  }
+
   static void Run() {
-    const int samples = C::kEstimatorMaxDelay + 6 < sv::kNumSteps ? C::kEstimatorMaxDelay + 6 : sv::kNumSteps;
+    constexpr int kWanted = 2 * (C::kEstimatorMaxDelay + 1);  // two calls that fill the history
+    const int samples = kWanted < sv::kNumSteps ? kWanted : sv::kNumSteps;
+    if (samples <= C::kEstimatorMaxDelay) {
+      Line().Text("FAIL estimator: the run has ").Int(sv::kNumSteps).Text(" steps, the worst case needs ").Int(C::kEstimatorMaxDelay + 1)
+          .Text(" (give --target-steps ").Int(kWanted).Text(" or more)").Emit();
+      ++failures;
+      return;
+    }
     for (int pass = 0; pass < 2; ++pass) {
-      worst.Reset(workspace);
+      worst.Reset(workspace, Deviation(Load(0)));
       for (int k = 0; k < samples; ++k) {
         const Inputs in = Load(k);
         holdfast::runtime::EstimatorInfo e;
         typename C::InputVector thrust;
         long stack = -1;
-        const auto info = pass == 0 ? worst.Step(in.reference, in.preview, workspace, thrust, e, stack)
-                                    : worst.EstimatorOnly(in.preview, thrust, e, stack);
+        const auto info = pass == 0 ? worst.Step(Deviation(in), in.reference, in.preview, workspace, thrust, e, stack)
+                                    : worst.EstimatorOnly(Deviation(in), in.preview, thrust, e, stack);
         step_stack = stack > step_stack ? stack : step_stack;
         Report(k, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
         if (worst.missed() != nullptr) Fail(k, worst.missed());

@@ -47,6 +47,7 @@ constexpr double kDataAllowance = sizeof(Scalar) >= sizeof(double) ? 1e-6 : 0.05
 ctl::Workspace workspace;  // one controller instance, static memory
 int failures = 0;
 long step_stack = -1;      // the most stack one step used (bare metal)
+long capped_recovery_newton = 0;  // most active-set iterations of the recovery recording at the caps (section 3)
 
 void Fail(const char* label, const char* what) {
   Line().Text("FAIL ").Text(label).Text(": ").Text(what).Emit();
@@ -142,16 +143,31 @@ struct EstimatorSection {
 
 template <typename D>
 struct EstimatorSection<D, true> {
-  static constexpr int kSamples = D::kEstimatorMaxDelay + 6;  // the first MaxDelay fill the history
+  static constexpr int kSamples = 2 * (D::kEstimatorMaxDelay + 1);  // two calls that fill the history
   static_assert(kSamples <= 99, "two-digit labels");
-
   // Static memory, as the controller's workspace; a class member, not a function-local static
   // (whose guard would need the C++ runtime).
   static inline holdfast::target_images::WorstCaseEstimator<D> worst;
 
+  static typename D::StateVector Deviation(const Inputs& in) {
+    return in.state - Eigen::Map<const typename D::StateVector>(D::problem().operating_state);
+  }
+
   static void Run() {
+    const tv::Vector* first = nullptr;
+    int available = 0;
+    for (const tv::Vector& v : tv::kVectors) {
+      if (v.set != tv::Set::kRecovery) continue;
+      if (first == nullptr) first = &v;
+      ++available;
+    }
+    if (first == nullptr || available < kSamples) {
+      Fail("estimator", "fewer recovery vectors than worst-case samples");
+      return;
+    }
+    long newton_estimated = 0;
     for (int pass = 0; pass < 2; ++pass) {
-      worst.Reset(workspace);
+      worst.Reset(workspace, Deviation(Load(*first)));
       for (const tv::Vector& v : tv::kVectors) {
         if (v.set != tv::Set::kRecovery || worst.sample() >= kSamples) continue;
         const Inputs in = Load(v);
@@ -164,18 +180,22 @@ struct EstimatorSection<D, true> {
         holdfast::runtime::EstimatorInfo e;
         ctl::InputVector thrust;
         long stack = -1;
-        const auto info = pass == 0 ? worst.Step(in.reference, in.preview, workspace, thrust, e, stack)
-                                    : worst.EstimatorOnly(in.preview, thrust, e, stack);
+        const auto info = pass == 0 ? worst.Step(Deviation(in), in.reference, in.preview, workspace, thrust, e, stack)
+                                    : worst.EstimatorOnly(Deviation(in), in.preview, thrust, e, stack);
         step_stack = stack > step_stack ? stack : step_stack;
         Report(label, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
         if (worst.missed() != nullptr) Fail(label, worst.missed());
         if (pass == 0) {
           CheckFeasible(label, thrust);
           if (info.status != SolveStatus::kMaxIterations) Fail(label, "the forced solve did not run to the caps");
+          newton_estimated = info.newton_iterations > newton_estimated ? info.newton_iterations : newton_estimated;
         }
       }
-      if (worst.sample() < kSamples) Fail("estimator", "fewer recovery vectors than worst-case samples");
     }
+    // The step's share must be as hard as the recording it follows: its active-set iterations
+    // reach those of the same recording stepped at the caps on the measured state (section 3).
+    Line().Text("# estimated_newton_max ").Int(newton_estimated).Text(" capped_recovery_newton_max ").Int(capped_recovery_newton).Emit();
+    if (newton_estimated * 2 < capped_recovery_newton) Fail("estimator", "the worst-case steps are easier than the recording at the caps");
   }
 };
 
@@ -241,6 +261,7 @@ int main() {
       std::strcpy(label, "cap_");
       std::strncat(label, v.label, sizeof label - 5);
       Report(label, v.set == tv::Set::kStress ? "cap_stress" : "cap_recovery", info, thrust);
+      if (v.set == tv::Set::kRecovery && info.newton_iterations > capped_recovery_newton) capped_recovery_newton = info.newton_iterations;
       if (info.status != SolveStatus::kMaxIterations || info.gradient_iterations != capped.max_gradient_iterations) {
         Fail(label, "the forced solve did not run to the gradient cap");
       }

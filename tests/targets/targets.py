@@ -385,7 +385,8 @@ def cmd_run(a):
                 f"whole test image {info.get('stack_used_bytes')}")
     if a.package_build:
         ci = glob.glob(os.path.join(a.package_build, "generated", a.controller, "**", "*.ci"), recursive=True)
-        result["static_stack"] = static_stack(ci, rf"holdfast::generated::{a.controller}::Step\(")
+        # The entry a firmware calls: Step(), and StepWithReadings() for a controller with an estimator.
+        result["static_stack"] = static_stack(ci, rf"holdfast::generated::{a.controller}::(Step|StepWithReadings)\(")
     result["ok"] = ok
     write_result(a.results, f"{a.target}_{a.controller}", result)
     counted = [s["instructions"] for s in steps if "instructions" in s]
@@ -794,6 +795,15 @@ def cmd_count(a):
                      f"{lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / a.sample_time:.3g}-{100 * hi / a.sample_time:.3g} % "
                      f"of the {a.sample_time} s sample time")
             result[group]["max_percent_of_sample"] = [100 * lo / a.sample_time, 100 * hi / a.sample_time]
+        log(line)
+    if "estimator" in result and ("cap" in result or "cap_estimated" in result):
+        # The step's and the estimator's worst cases fall on different calls: budget their sum.
+        bound = max(result[g]["max"] for g in ("cap", "cap_estimated") if g in result) + result["estimator"]["max"]
+        result["estimated_bound"] = bound
+        line = f"  bound for StepWithReadings (step at the caps + the estimator alone): {bound} instructions"
+        if t.clock_mhz:
+            lo, hi = (bound * c / (t.clock_mhz * 1e6) for c in t.cpi)
+            line += f" = {lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / a.sample_time:.3g}-{100 * hi / a.sample_time:.3g} % of the sample time"
         log(line)
     with open(os.path.join(a.work, f"{a.target}_{name}.json"), "w") as f:
         json.dump(result, f, indent=1)
