@@ -253,6 +253,10 @@ void EstimatorReset(const EstimatorModel<Scalar, Nx, Nu, Nw>& model,
 
 /// Fuses the readings that arrived since the last call (any subset, any order, each with its
 /// age) and leaves x̂[k|k], P[k|k] in ws.estimate, ws.covariance.
+/// Work: a constant per reading handed over to check and file it (`count` is the caller's to
+/// bound), then at most (MaxDelay + 1) · MaxReadings scalar updates of O(Nx²) and MaxDelay time
+/// updates of O(Nx³), however many readings arrive (a sample's readings beyond MaxReadings are
+/// rejected as late). The worst case is measured on the targets (docs/targets.md).
 template <typename Scalar, int Nx, int Nu, int Nw, int MaxDelay, int MaxReadings>
 EstimatorInfo EstimatorUpdate(const EstimatorModel<Scalar, Nx, Nu, Nw>& model,
                               const typename EstimatorWorkspace<Scalar, Nx, Nu, Nw, MaxDelay, MaxReadings>::ReadingType* readings, int count,
