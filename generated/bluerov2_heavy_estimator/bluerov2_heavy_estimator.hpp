@@ -64,7 +64,8 @@ void Reset(Workspace& workspace) noexcept;
 /// Kalman filter on this controller's discrete model. Readings are state entries relative to the
 /// operating point x_p (problem().operating_state) with their noise variance and age in samples;
 /// the input of EstimatorPredict() is the applied thrust minus the trim (problem().trim_input) and
-/// its disturbance the first column of the preview. Step() takes x_p + the estimate.
+/// its disturbance the mean over the coming sample, (w[k] + w[k+1]) / 2 of the preview's first two
+/// columns (the preview holds point samples). Step() takes x_p + the estimate.
 /// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude
 /// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): u 0.00596, v 0.0066, w 0.00398, p 0.002, q 0.002, r 0.002, x 0.00417, y 0.00431, z 0.00379, phi 0.00111, theta 0.00111, psi 0.00111.
 inline constexpr int kEstimatorMaxDelay = 12;  // oldest reading fused [samples]

@@ -68,7 +68,8 @@ void Reset(Workspace& workspace) noexcept;
 /// Kalman filter on this controller's discrete model. Readings are state entries relative to the
 /// operating point x_p (problem().operating_state) with their noise variance and age in samples;
 /// the input of EstimatorPredict() is the applied thrust minus the trim (problem().trim_input) and
-/// its disturbance the first column of the preview. Step() takes x_p + the estimate.
+/// its disturbance the mean over the coming sample, (w[k] + w[k+1]) / 2 of the preview's first two
+/// columns (the preview holds point samples). Step() takes x_p + the estimate.
 /// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude
 /// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): u 0.00988, v 0.00707, w 0.00707, p 0.002, q 0.00194, r 0.00194, x 0.00816, y 0.00795, z 0.00795, phi 0.00189, theta 0.00187, psi 0.00186, d_w1 1.38, d_w2 1.66, d_w3 1.65, d_w4 1.07, d_w5 1.07, d_w6 1.07.
 inline constexpr int kEstimatorMaxDelay = 5;  // oldest reading fused [samples]

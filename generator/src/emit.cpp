@@ -174,7 +174,8 @@ class Emitter {
            "/// Kalman filter on this controller's discrete model. Readings are state entries relative to the\n"
            "/// operating point x_p (problem().operating_state) with their noise variance and age in samples;\n"
            "/// the input of EstimatorPredict() is the applied thrust minus the trim (problem().trim_input) and\n"
-           "/// its disturbance the first column of the preview. Step() takes x_p + the estimate.\n";
+           "/// its disturbance the mean over the coming sample, (w[k] + w[k+1]) / 2 of the preview's first two\n"
+           "/// columns (the preview holds point samples). Step() takes x_p + the estimate.\n";
     out += fmt::format("/// Steady-state posterior std with every vehicle state read each sample (position 0.02 m, attitude\n"
                        "/// 0.5 deg, velocity 0.02 m/s, rate 0.002 rad/s): {}.\n",
                        std_list);

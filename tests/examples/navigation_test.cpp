@@ -183,7 +183,10 @@ TEST_CASE("Computation delay: the thrust applied one sample late, which only the
   MESSAGE("peak |theta|: on time ", on_time, " deg; one sample late, not modelled ", late.metrics.peak_abs_theta_deg, ", modelled ",
           planned.metrics.peak_abs_theta_deg);
   CHECK(late.metrics.peak_abs_theta_deg > 1.0);
-  CHECK(planned.metrics.peak_abs_theta_deg < 5.0 * on_time);
+  // Planned from the prediction one sample ahead, through the thrust being applied and the
+  // previewed disturbance over that sample, the loop keeps the on-time peak (0.0094° against
+  // 0.0105°); predicting with w[k] held instead of the preview's interval mean gave 0.036°.
+  CHECK(planned.metrics.peak_abs_theta_deg < 1.5 * on_time);
   CHECK(planned.metrics.invalid_samples == 0);
   // The applied thrust lags the computed one by exactly one sample: the row logged at sample k
   // (every 200 plant steps of 1 ms) carries what the step computed at sample k − 1.

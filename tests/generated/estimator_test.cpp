@@ -263,7 +263,8 @@ void CheckConsistency() {
     }
     // The controller through the combined step (the readings are fused already: none passed),
     // which steps on x_p + x̂ (and d̂) and predicts the filter with the thrust it returns and the
-    // preview's first column; the truth advances with the same input and disturbance.
+    // disturbance over the sample (every preview column is wk here); the truth advances with the
+    // same input and disturbance.
     Eigen::Matrix<Scalar, np, 1> wk;
     for (int c = 0; c < np; ++c) wk(c) = Scalar(3.0 * std::sin(0.05 * k + c));
     typename D::PreviewMatrix preview;

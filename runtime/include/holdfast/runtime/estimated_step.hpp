@@ -5,8 +5,9 @@
 ///
 ///   1. EstimatorUpdate(): fuse the readings that arrived since the last call (each at its age);
 ///   2. MpcStep() on x_p + x̂[k|k];
-///   3. EstimatorPredict() with the thrust just returned (minus trim) and the preview's first
-///      column, so the next call starts from x̂[k+1|k].
+///   3. EstimatorPredict() with the thrust just returned (minus trim) and the disturbance over
+///      [k, k + 1], the mean of the preview's first two columns (point samples: a first-order
+///      hold, as the offset-free observer's), so the next call starts from x̂[k+1|k].
 ///
 /// Without a computation delay the thrust returned is applied at this sample; with one
 /// (ComputationDelay, spec [estimator].computation_delay) it is applied at the next sample: the
@@ -41,7 +42,11 @@ template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np
   const Eigen::Map<const typename Problem::StateVector> x_p(problem.operating_state);
   const Eigen::Map<const typename Problem::InputVector> trim(problem.trim_input);
   Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1> w = Eigen::Matrix<Scalar, Np == 0 ? 1 : Np, 1>::Zero();
-  if constexpr (Np > 0) w = preview.col(0);
+  // The disturbance over the coming interval [k, k + 1]: the preview holds point samples, so its
+  // mean is that of the first two (first-order hold, as the offset-free observer's), not w[k]
+  // held: a ramp held at its start would read as a model error the disturbance states chase.
+  if constexpr (Np > 0 && N > 1) w = Scalar(0.5) * (preview.col(0) + preview.col(1));
+  if constexpr (Np > 0 && N == 1) w = preview.col(0);
   // The step on the estimate the workspace holds (x̂, and d̂ for an offset-free controller).
   const auto step = [&](const typename Problem::PreviewMatrix& plan_preview) {
     const typename Problem::StateVector x_hat = x_p + estimator.estimate.template head<Nx>();

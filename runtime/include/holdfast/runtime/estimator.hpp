@@ -62,7 +62,7 @@ template <typename Scalar, int Nx, int Nu, int Nw>
 struct EstimatorModel {
   const Scalar* a = nullptr;                 ///< A, Nx × Nx
   const Scalar* b = nullptr;                 ///< B, Nx × Nu (input: deviation from the trim)
-  const Scalar* w = nullptr;                 ///< W, Nx × Nw (the disturbance applied, e.g. the preview's first column)
+  const Scalar* w = nullptr;                 ///< W, Nx × Nw (the disturbance applied over the sample, e.g. the mean of the preview's first two columns)
   const Scalar* e = nullptr;                 ///< e, Nx (affine term of the linearisation)
   const Scalar* process_noise = nullptr;     ///< Q, Nx × Nx, symmetric positive semidefinite
   const Scalar* initial_variance = nullptr;  ///< diagonal of P after a reset, Nx, positive
