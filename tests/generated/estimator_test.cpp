@@ -30,11 +30,13 @@
 
 namespace {
 
-/// One reading of the test's schedule: which state, and its variance (a dropout is a reading of
-/// the schedule that did not arrive).
+/// One reading of the test's schedule: which state, its σ, how many samples late it arrives, and
+/// whether it may drop out (a dropout is a reading of the schedule that did not arrive).
 struct ScheduledReading {
   int state;
-  double variance;
+  double sigma;
+  int delay;
+  bool may_drop;
 };
 
 /// The steady-state filter (file comment): constant gains per phase of the schedule and per
@@ -57,7 +59,7 @@ class SteadyStateFilter {
         gains.clear();
         for (const ScheduledReading& r : schedule_[static_cast<std::size_t>(phase)]) {
           const Vector pi = p.col(r.state);
-          const double s = pi(r.state) + r.variance;
+          const double s = pi(r.state) + r.sigma * r.sigma;
           gains.push_back(pi / s);
           p -= pi * pi.transpose() / s;
         }
@@ -188,22 +190,23 @@ void CheckConsistency() {
     int taken, arrives, position;
     holdfast::runtime::Reading<Scalar> reading;
   };
-  // The schedule of the readings below, per phase of the 10-sample period, for the steady-state
-  // filter: the order in which they are taken is the order in which both filters fuse them.
-  constexpr double kAngle = 0.0087, kRate = 0.002, kVelocity = 0.02, kDepth = 0.01, kFix = 0.05;
+  // The sensors, per phase of the 10-sample period: attitude and rates every sample, velocities
+  // every 2nd with 20 % dropouts, depth every 2nd, a position fix every 5th arriving 3 samples
+  // late. The simulation takes its readings from it, and the steady-state filter its gains; the
+  // order in which they are taken is the order in which both filters fuse them.
   std::vector<std::vector<ScheduledReading>> schedule(10);
   for (int phase = 0; phase < 10; ++phase) {
     auto& readings = schedule[static_cast<std::size_t>(phase)];
     for (int i = 0; i < D::kNumVehicleStates; ++i) {
       const std::string unit = D::kStateUnits[i];
-      if (unit == "rad") readings.push_back({i, kAngle * kAngle});
-      if (unit == "rad/s") readings.push_back({i, kRate * kRate});
-      if (unit == "m/s" && phase % 2 == 0) readings.push_back({i, kVelocity * kVelocity});
+      if (unit == "rad") readings.push_back({i, 0.0087, 0, false});
+      if (unit == "rad/s") readings.push_back({i, 0.002, 0, false});
+      if (unit == "m/s" && phase % 2 == 0) readings.push_back({i, 0.02, 0, true});
     }
-    if (phase % 2 == 0) readings.push_back({iz, kDepth * kDepth});
+    if (phase % 2 == 0) readings.push_back({iz, 0.01, 0, false});
     if (phase % 5 == 0) {
-      readings.push_back({ix, kFix * kFix});
-      readings.push_back({iy, kFix * kFix});
+      readings.push_back({ix, 0.05, 3, false});
+      readings.push_back({iy, 0.05, 3, false});
     }
   }
   const Eigen::VectorXd p0 = load(m.initial_variance, nx, 1);
@@ -216,22 +219,13 @@ void CheckConsistency() {
   double position_sq = 0.0, error_x_sq = 0.0;
   int fused = 0;
   for (int k = 0; k < kSamples; ++k) {
-    // Readings taken now, each with its noise; the fix arrives 3 samples late.
-    int position = 0;  // in the schedule of this sample's phase, dropped readings included
-    auto read = [&](int i, double sigma, int delay, bool present = true) {
-      if (present) pending.push_back({k, k + delay, position, {i, Scalar(truth(i) + sigma * normal(rng)), Scalar(sigma * sigma), 0}});
-      ++position;
-    };
-    for (int i = 0; i < D::kNumVehicleStates; ++i) {
-      const std::string unit = D::kStateUnits[i];
-      if (unit == "rad") read(i, kAngle, 0);
-      if (unit == "rad/s") read(i, kRate, 0);
-      if (unit == "m/s" && k % 2 == 0) read(i, kVelocity, 0, uniform(rng) > 0.2);  // 20 % dropouts
-    }
-    if (k % 2 == 0) read(iz, kDepth, 0);
-    if (k % 5 == 0) {
-      read(ix, kFix, 3);
-      read(iy, kFix, 3);
+    // Readings taken now, each with its noise, by the schedule of this sample's phase.
+    const auto& scheduled = schedule[static_cast<std::size_t>(k % 10)];
+    for (std::size_t position = 0; position < scheduled.size(); ++position) {
+      const ScheduledReading& r = scheduled[position];
+      if (r.may_drop && !(uniform(rng) > 0.2)) continue;
+      pending.push_back({k, k + r.delay, static_cast<int>(position),
+                         {r.state, Scalar(truth(r.state) + r.sigma * normal(rng)), Scalar(r.sigma * r.sigma), 0}});
     }
     // Hand over what arrives at this sample, each reading with its age.
     std::vector<holdfast::runtime::Reading<Scalar>> arriving;
