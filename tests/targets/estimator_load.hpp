@@ -81,16 +81,30 @@ class WorstCaseEstimator {
     capped_.hessian_norm = Scalar(0);  // no rounding term: no certificate may end the search as rounding-dominated
   }
 
-  /// From a reset at `state` (relative to the operating point: the recording's first sample).
+  /// The two measured passes over the recording: the step on readings at the caps, and the
+  /// estimator alone (the image's output sets cap_estimated and estimator).
+  enum class Pass { kStepAtCaps, kEstimatorAlone };
+  static constexpr Pass kPasses[] = {Pass::kStepAtCaps, Pass::kEstimatorAlone};
+  static constexpr const char* SetName(Pass pass) noexcept { return pass == Pass::kStepAtCaps ? "cap_estimated" : "estimator"; }
+
+  /// From a reset at the recording's first `state`.
   void Reset(typename D::Workspace& workspace, const typename D::StateVector& state) noexcept {
     D::Reset(workspace);
     typename D::EstimatorWorkspace::Vector mean = D::EstimatorWorkspace::Vector::Zero();
-    mean.template head<D::kNumStates>() = state;
+    mean.template head<D::kNumStates>() = Deviation(state);
     runtime::EstimatorReset(D::estimator_model(), mean, estimator_);
     sample_ = 0;
   }
 
-  /// One sample on the recorded `state` (relative to the operating point).
+  /// One measured sample of `pass` on the recorded `state`, `reference` and `preview`: Step() or
+  /// EstimatorOnly().
+  runtime::StepInfo Sample(Pass pass, const typename D::StateVector& state, const typename D::StateVector& reference,
+                           const typename D::PreviewMatrix& preview, typename D::Workspace& workspace, typename D::InputVector& thrust,
+                           runtime::EstimatorInfo& e, long& stack) noexcept {
+    return pass == Pass::kStepAtCaps ? Step(state, reference, preview, workspace, thrust, e, stack)
+                                     : EstimatorOnly(state, preview, thrust, e, stack);
+  }
+
   runtime::StepInfo Step(const typename D::StateVector& state, const typename D::StateVector& reference,
                          const typename D::PreviewMatrix& preview, typename D::Workspace& workspace, typename D::InputVector& thrust,
                          runtime::EstimatorInfo& e, long& stack) noexcept {
@@ -134,7 +148,12 @@ class WorstCaseEstimator {
   [[nodiscard]] int sample() const noexcept { return sample_; }
 
  private:
-  int Readings(const typename D::StateVector& state) noexcept { return WorstCaseReadings<D>(estimator_, sample_, state, readings_); }
+  static typename D::StateVector Deviation(const typename D::StateVector& state) noexcept {
+    return state - Eigen::Map<const typename D::StateVector>(D::problem().operating_state);
+  }
+  int Readings(const typename D::StateVector& state) noexcept {
+    return WorstCaseReadings<D>(estimator_, sample_, Deviation(state), readings_);
+  }
   void Close(const runtime::EstimatorInfo& e, int count) noexcept {
     using Workspace = typename D::EstimatorWorkspace;
     missed_ = nullptr;

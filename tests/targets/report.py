@@ -23,6 +23,16 @@ def _steps(r, *sets):
 CAP_SETS = ("cap_stress", "cap_recovery", "cap_estimated")
 
 
+def _budget(tg, c, instructions, sample_time):
+    """(ms at the budget CPI, the budget [ms], verdict, missed) of a worst case on target tg."""
+    at_budget = _ms(instructions, tg.clock_mhz, tg.budget_cpi)
+    limit = sample_time * 1e3 * tg.budget_fraction
+    applies = c in tg.budget_controllers
+    missed = applies and at_budget > limit
+    verdict = ("**missed**" if missed else "met") if applies else "(no target)"
+    return at_budget, limit, verdict, missed
+
+
 def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance, flags, source, misses=(), skipped=None,
            not_run=()):
     """The document and the list of missed targets (`misses` first: results the run lacks).
@@ -111,11 +121,8 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         cmax = max(s["instructions"] for s in con)
         kmax = max(s["instructions"] for s in cap)
         rng = lambda n: f"{_ms(n, tg.clock_mhz, lo):.2f}–{_ms(n, tg.clock_mhz, hi):.2f}"
-        at_budget = _ms(kmax, tg.clock_mhz, tg.budget_cpi)
-        limit = sample_time * 1e3 * tg.budget_fraction
-        applies = c in tg.budget_controllers
-        verdict = ("met" if at_budget <= limit else "**missed**") if applies else "(no target)"
-        if applies and at_budget > limit:
+        at_budget, limit, verdict, missed = _budget(tg, c, kmax, sample_time)
+        if missed:
             misses.append(f"{t} {c}: {at_budget:.1f} ms at the caps > {limit:.1f} ms")
         w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {rng(med)} | {rng(cmax)} | {rng(kmax)} | {at_budget:.2f} | "
           f"{limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} |")
@@ -140,11 +147,8 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
             alone = max((s["instructions"] for s in _steps(r, "estimator")), default=0)
             measured = max(s["instructions"] for s in _steps(r, "cap_estimated"))
             bound = max(s["instructions"] for s in _steps(r, *CAP_SETS)) + alone
-            at_budget = _ms(bound, tg.clock_mhz, tg.budget_cpi)
-            limit = sample_time * 1e3 * tg.budget_fraction
-            applies = c in tg.budget_controllers
-            verdict = ("met" if at_budget <= limit else "**missed**") if applies else "(no target)"
-            if applies and at_budget > limit:
+            at_budget, limit, verdict, missed = _budget(tg, c, bound, sample_time)
+            if missed:
                 misses.append(f"{t} {c}: {at_budget:.1f} ms for the step at the caps plus the estimator > {limit:.1f} ms")
             w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {_n(alone)} | {_n(measured)} | {_n(bound)} | {at_budget:.2f} | "
               f"{limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} |")

@@ -105,11 +105,8 @@ struct EstimatorSection<C, true> {
   // (whose guard would need the C++ runtime).
   static inline holdfast::target_images::WorstCaseEstimator<C> worst;
 
-  static typename C::StateVector Deviation(const Inputs& in) {
-    return in.state - Eigen::Map<const typename C::StateVector>(C::problem().operating_state);
-  }
-
   static void Run() {
+    using Worst = holdfast::target_images::WorstCaseEstimator<C>;
     constexpr int kWanted = 2 * (C::kEstimatorMaxDelay + 1);  // two calls that fill the history
     const int samples = kWanted < sv::kNumSteps ? kWanted : sv::kNumSteps;
     if (samples <= C::kEstimatorMaxDelay) {
@@ -118,19 +115,18 @@ struct EstimatorSection<C, true> {
       ++failures;
       return;
     }
-    for (int pass = 0; pass < 2; ++pass) {
-      worst.Reset(workspace, Deviation(Load(0)));
+    for (const typename Worst::Pass pass : Worst::kPasses) {
+      worst.Reset(workspace, Load(0).state);
       for (int k = 0; k < samples; ++k) {
         const Inputs in = Load(k);
         holdfast::runtime::EstimatorInfo e;
         typename C::InputVector thrust;
         long stack = -1;
-        const auto info = pass == 0 ? worst.Step(Deviation(in), in.reference, in.preview, workspace, thrust, e, stack)
-                                    : worst.EstimatorOnly(Deviation(in), in.preview, thrust, e, stack);
+        const auto info = worst.Sample(pass, in.state, in.reference, in.preview, workspace, thrust, e, stack);
         step_stack = stack > step_stack ? stack : step_stack;
-        Report(k, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
+        Report(k, Worst::SetName(pass), info, thrust);
         if (worst.missed() != nullptr) Fail(k, worst.missed());
-        if (pass == 0) CheckFeasible(k, thrust);
+        if (pass == Worst::Pass::kStepAtCaps) CheckFeasible(k, thrust);
       }
     }
   }

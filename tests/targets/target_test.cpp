@@ -149,11 +149,8 @@ struct EstimatorSection<D, true> {
   // (whose guard would need the C++ runtime).
   static inline holdfast::target_images::WorstCaseEstimator<D> worst;
 
-  static typename D::StateVector Deviation(const Inputs& in) {
-    return in.state - Eigen::Map<const typename D::StateVector>(D::problem().operating_state);
-  }
-
   static void Run() {
+    using Worst = holdfast::target_images::WorstCaseEstimator<D>;
     const tv::Vector* first = nullptr;
     int available = 0;
     for (const tv::Vector& v : tv::kVectors) {
@@ -166,13 +163,14 @@ struct EstimatorSection<D, true> {
       return;
     }
     long newton_estimated = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-      worst.Reset(workspace, Deviation(Load(*first)));
+    for (const typename Worst::Pass pass : Worst::kPasses) {
+      worst.Reset(workspace, Load(*first).state);
       for (const tv::Vector& v : tv::kVectors) {
         if (v.set != tv::Set::kRecovery || worst.sample() >= kSamples) continue;
         const Inputs in = Load(v);
+        const bool at_caps = pass == Worst::Pass::kStepAtCaps;
         char label[32];
-        std::strcpy(label, pass == 0 ? "est_cap_" : "estimator_");
+        std::strcpy(label, at_caps ? "est_cap_" : "estimator_");
         const std::size_t at = std::strlen(label);
         label[at] = static_cast<char>('0' + worst.sample() / 10);
         label[at + 1] = static_cast<char>('0' + worst.sample() % 10);
@@ -180,12 +178,11 @@ struct EstimatorSection<D, true> {
         holdfast::runtime::EstimatorInfo e;
         ctl::InputVector thrust;
         long stack = -1;
-        const auto info = pass == 0 ? worst.Step(Deviation(in), in.reference, in.preview, workspace, thrust, e, stack)
-                                    : worst.EstimatorOnly(Deviation(in), in.preview, thrust, e, stack);
+        const auto info = worst.Sample(pass, in.state, in.reference, in.preview, workspace, thrust, e, stack);
         step_stack = stack > step_stack ? stack : step_stack;
-        Report(label, pass == 0 ? "cap_estimated" : "estimator", info, thrust);
+        Report(label, Worst::SetName(pass), info, thrust);
         if (worst.missed() != nullptr) Fail(label, worst.missed());
-        if (pass == 0) {
+        if (at_caps) {
           CheckFeasible(label, thrust);
           if (info.status != SolveStatus::kMaxIterations) Fail(label, "the forced solve did not run to the caps");
           newton_estimated = info.newton_iterations > newton_estimated ? info.newton_iterations : newton_estimated;
