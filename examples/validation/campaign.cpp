@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <string>
 #include <thread>
 
 namespace holdfast::validation {
@@ -19,6 +20,13 @@ std::uint64_t Mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
+}
+
+// FNV-1a (64 bit) of a name: a stable number for a scenario, whatever its place in the file.
+std::uint64_t Fnv1a(const std::string& name) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  return h;
 }
 
 }  // namespace
@@ -33,8 +41,11 @@ CampaignRun MakeCampaignRun(const Campaign& campaign, long index) {
   run.scenario_index = static_cast<int>(index % per_case / per_scenario);
   run.controller_index = static_cast<int>(index % per_scenario / per_controller);
   run.seed_index = static_cast<int>(index % per_controller);
-  run.seed = Mix(Mix(Mix(Mix(campaign.seed) ^ static_cast<std::uint64_t>(run.case_index)) ^
-                     static_cast<std::uint64_t>(run.scenario_index)) ^
+  // Common random numbers: run i of every case draws the same vehicle, thruster and noise streams
+  // (DrawFaults() always draws all of them, in one order), so two cases differ by their settings
+  // alone, not by their draws. Each scenario has its own streams (from its name, so reordering
+  // cases or scenarios changes nothing): pitch and surge are not the same noise twice.
+  run.seed = Mix(Mix(campaign.seed ^ Fnv1a(campaign.scenarios[static_cast<size_t>(run.scenario_index)])) ^
                  static_cast<std::uint64_t>(run.seed_index));
 
   const CampaignCase& k = campaign.cases[static_cast<size_t>(run.case_index)];

@@ -93,6 +93,25 @@ TEST_CASE("Campaign runs: numbered case, scenario, controller, seed, and the con
   CHECK(mpc.seed != MakeCampaignRun(c, 4).seed);
   for (double k : mpc.spec.faults.damping) CHECK(std::abs(k - 1.0) <= 0.2);
   CHECK(mpc.spec.faults.damping != std::array<double, 6>{1, 1, 1, 1, 1, 1});
+  // Common random numbers: seed index 1 of the nominal case has the same seed, so a case with a
+  // spread would draw the same vehicle; and the draws do not depend on the cases' order.
+  CHECK(MakeCampaignRun(c, 1).seed == mpc.seed);
+  // The same cases in the other order: case "mixed" first (runs 0-3), "nominal" second.
+  const std::string nominal_block = "[[case]]\nname = \"nominal\"\n";
+  const std::string reordered = Replace(kSmall, nominal_block, "") + nominal_block;
+  const Campaign swapped = ParseCampaignText(reordered, "swapped.toml", kScenarios);
+  const CampaignRun moved = MakeCampaignRun(swapped, 1);  // case "mixed", mpc, seed index 1
+  REQUIRE(swapped.cases[0].name == "mixed");
+  CHECK(moved.seed == mpc.seed);
+  CHECK(moved.spec.faults.mass == mpc.spec.faults.mass);
+  CHECK(moved.spec.faults.damping == mpc.spec.faults.damping);
+  CHECK(moved.spec.faults.noise_seed == mpc.spec.faults.noise_seed);
+  // Each scenario its own streams, whatever the scenarios' order.
+  const Campaign two = ParseCampaignText(Replace(kSmall, "[\"pitch\"]", "[\"surge\", \"pitch\"]"), "two.toml", kScenarios);
+  const CampaignRun pitch_run = MakeCampaignRun(two, 4 * 2 + 4 + 1), surge_run = MakeCampaignRun(two, 4 * 2 + 1);
+  REQUIRE(two.scenarios[static_cast<size_t>(pitch_run.scenario_index)] == "pitch");
+  CHECK(pitch_run.seed == mpc.seed);
+  CHECK(surge_run.seed != mpc.seed);
   // The nominal case is the appendix exactly, and its draws do not depend on the other cases.
   CHECK(!MakeCampaignRun(c, 0).spec.faults.perturbed);
   CHECK(MakeCampaignRun(c, 0).spec.faults.added_mass == std::array<double, 6>{1, 1, 1, 1, 1, 1});
