@@ -3,6 +3,8 @@
 //   solve/<mode>/<instance>      double; mode = cold | warm (U* itself, idealised) |
 //                                shifted (U* shifted by one stage, last stage repeated)
 //   solve_float/cold/<instance>  float
+//   rows_nc0/cold/<instance>     the general-row solver (rows_qp.hpp) with no rows: the price of
+//                                its generality against the box solver on the same instances
 //   nlopt/<instance>             NLopt LD_SLSQP with bounds: the do-it-yourself baseline
 //   matvec60                     one 60×60 fixed-size Eigen mat-vec: the unit of the summary
 //   matvec60_map                 the same through Eigen::Map (what the solver reads H and M with)
@@ -28,7 +30,10 @@
 #include <benchmark/benchmark.h>
 #include <nlopt.hpp>
 
+#include <Eigen/Cholesky>
+
 #include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/rows_qp.hpp"
 #include "qp_instances.hpp"
 
 namespace {
@@ -42,6 +47,7 @@ struct Context {
   std::vector<QpInstance> instances;
   QpOffline offline;
   Eigen::Matrix<float, 60, 60> hessian_float, inverse_float;
+  Eigen::Matrix<double, 60, 60> inverse_factor;  // L⁻ᵀ, H = L Lᵀ (rows_qp.hpp)
 };
 
 Context& Ctx() {
@@ -172,6 +178,23 @@ void SolveDouble(benchmark::State& state, const QpInstance* qp, int mode) {
   state.counters["newton"] = info.newton_iterations;
   state.counters["gradient"] = info.gradient_iterations;
   state.counters["bound"] = info.optimality;
+  state.counters["err"] = (u - qp->solution).cwiseAbs().maxCoeff();
+  state.counters["converged"] = info.status == SolveStatus::kConverged ? 1 : 0;
+}
+
+void SolveRowsNoRows(benchmark::State& state, const QpInstance* qp) {
+  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().inverse_factor.data(), nullptr};
+  const RowsQpSettings<double> settings;
+  auto workspace = std::make_unique<RowsQpWorkspace<double, 60, 0>>();
+  Vector u;
+  RowsQpInfo info{};
+  for (auto _ : state) {
+    info = SolveRowsQp<double, 60, 0>(data, qp->linear.data(), qp->lower.data(), qp->upper.data(), nullptr, nullptr, settings,
+                                      *workspace, u.data());
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["newton"] = info.iterations;
   state.counters["err"] = (u - qp->solution).cwiseAbs().maxCoeff();
   state.counters["converged"] = info.status == SolveStatus::kConverged ? 1 : 0;
 }
@@ -335,7 +358,7 @@ void PrintSummary() {
               "mode", "median us", "max us", "med mv", "max mv", "med N", "max G", "max err N",
               "conv", "max/0.2s");
   std::map<std::string, std::vector<double>> solve_median_by_set;  // "set" → cold solve times
-  for (const std::string group : {"solve", "solve_float", "nlopt"}) {
+  for (const std::string group : {"solve", "solve_float", "rows_nc0", "nlopt"}) {
     for (const std::string mode : {"cold", "warm", "shifted", "slsqp"}) {
       for (const std::string set : {"pitch", "surge", "stress"}) {
         std::vector<double> times, newton, gradient, errors, converged;
@@ -411,6 +434,11 @@ int main(int argc, char** argv) {
   ctx.offline = holdfast::qp_data::ComputeOffline(ctx.instances.front().hessian);
   ctx.hessian_float = ctx.offline.hessian.cast<float>();
   ctx.inverse_float = ctx.offline.inverse_hessian.cast<float>();
+  {
+    const Eigen::LLT<Eigen::MatrixXd> llt(ctx.offline.hessian);
+    const Eigen::MatrixXd l = llt.matrixL();
+    ctx.inverse_factor = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(60, 60)).transpose();
+  }
 
   Register("matvec60", "kernel", "", "", benchmark::RegisterBenchmark("matvec60", MatVec60));
   Register("matvec60_map", "kernel", "", "", benchmark::RegisterBenchmark("matvec60_map", MatVec60Map));
@@ -427,6 +455,10 @@ int main(int argc, char** argv) {
   for (const auto& qp : ctx.instances) {
     const std::string name = "solve_float/cold/" + qp.name;
     Register(name, "solve_float", qp.set, "cold", benchmark::RegisterBenchmark(name.c_str(), SolveFloat, &qp));
+  }
+  for (const auto& qp : ctx.instances) {
+    const std::string name = "rows_nc0/cold/" + qp.name;
+    Register(name, "rows_nc0", qp.set, "cold", benchmark::RegisterBenchmark(name.c_str(), SolveRowsNoRows, &qp));
   }
   for (const auto& qp : ctx.instances) {
     const std::string name = "nlopt/" + qp.name;

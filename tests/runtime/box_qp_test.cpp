@@ -238,6 +238,8 @@ TEST_CASE("ToString(SolveStatus) names every status") {
   CHECK(std::string(ToString(SolveStatus::kConverged)) == "converged");
   CHECK(std::string(ToString(SolveStatus::kMaxIterations)) == "max_iterations");
   CHECK(std::string(ToString(SolveStatus::kInvalidInput)) == "invalid_input");
+  CHECK(std::string(ToString(SolveStatus::kSolvedInaccurate)) == "solved_inaccurate");
+  CHECK(std::string(ToString(SolveStatus::kInfeasible)) == "infeasible");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "holdfast/runtime/box_qp.hpp"
 #include "holdfast/runtime/estimated_step.hpp"
 #include "holdfast/runtime/estimator.hpp"
+#include "holdfast/runtime/rows_qp.hpp"
 #include "holdfast/runtime/status.hpp"
 
 namespace holdfast::runtime {
@@ -94,5 +95,26 @@ template StepInfo InstantiateEstimatedStep<float, 6, 3>(const MpcProblem<float, 
                                                         const Reading<float>*, int, const Eigen::Matrix<float, 12, 1>&,
                                                         const Eigen::Matrix<float, 6, 10>&, EstimatorWorkspace<float, 15, 6, 6, 5>&,
                                                         MpcProblem<float, 12, 6, 6, 10, 3>::Workspace&, Eigen::Matrix<float, 6, 1>&) noexcept;
+
+// The general-row solver (rows_qp.hpp), both scalars, with and without rows, and a large size.
+template <typename Scalar, int Nz, int Nc>
+RowsQpInfo InstantiateRowsSolver(const RowsQpData<Scalar, Nz, Nc>& data, const Scalar* linear, const Scalar* lower,
+                                 const Scalar* upper, const Scalar* row_lower, const Scalar* row_upper,
+                                 RowsQpWorkspace<Scalar, Nz, Nc>& workspace, Scalar* solution) noexcept {
+  const RowsQpSettings<Scalar> settings;
+  return SolveRowsQp<Scalar, Nz, Nc>(data, linear, lower, upper, row_lower, row_upper, settings, workspace, solution);
+}
+template RowsQpInfo InstantiateRowsSolver<double, 60, 20>(const RowsQpData<double, 60, 20>&, const double*, const double*,
+                                                          const double*, const double*, const double*,
+                                                          RowsQpWorkspace<double, 60, 20>&, double*) noexcept;
+template RowsQpInfo InstantiateRowsSolver<float, 60, 20>(const RowsQpData<float, 60, 20>&, const float*, const float*,
+                                                         const float*, const float*, const float*,
+                                                         RowsQpWorkspace<float, 60, 20>&, float*) noexcept;
+template RowsQpInfo InstantiateRowsSolver<float, 7, 0>(const RowsQpData<float, 7, 0>&, const float*, const float*,
+                                                       const float*, const float*, const float*,
+                                                       RowsQpWorkspace<float, 7, 0>&, float*) noexcept;
+template RowsQpInfo InstantiateRowsSolver<double, 200, 40>(const RowsQpData<double, 200, 40>&, const double*, const double*,
+                                                           const double*, const double*, const double*,
+                                                           RowsQpWorkspace<double, 200, 40>&, double*) noexcept;
 
 }  // namespace holdfast::runtime

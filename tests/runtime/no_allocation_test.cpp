@@ -12,9 +12,12 @@
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Cholesky>
+
 #include "../../bench/qp_instances.hpp"
 #include "holdfast/runtime/box_qp.hpp"
 #include "holdfast/runtime/estimator.hpp"
+#include "holdfast/runtime/rows_qp.hpp"
 #include "random_box_qp.hpp"
 
 namespace {
@@ -188,6 +191,49 @@ TEST_CASE("SolveBoxQp, SolveBoxQpFromMinimiser: no heap allocation in any phase,
     CheckNoAllocation<double>(qp, off, forced);
     CheckNoAllocation<double>(qp, off, gradient_only);
     CheckNoAllocation<float>(qp, off, BoxQpSettings<float>{});
+  }
+}
+
+template <typename Scalar>
+void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
+  constexpr int kRows = 20;
+  const Eigen::LLT<Eigen::MatrixXd> llt(qp.hessian);
+  const Eigen::MatrixXd l = llt.matrixL();
+  const Eigen::MatrixXd j0 = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(60, 60)).transpose();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<Scalar> h(60 * 60), j(60 * 60), g(kRows * 60), row_lower(kRows), row_upper(kRows), f(60), lb(60), ub(60), u(60);
+  for (int k = 0; k < 60 * 60; ++k) {
+    h[static_cast<size_t>(k)] = static_cast<Scalar>(qp.hessian.data()[k]);
+    j[static_cast<size_t>(k)] = static_cast<Scalar>(j0.data()[k]);
+  }
+  for (auto& v : g) v = static_cast<Scalar>(normal(rng));
+  for (int i = 0; i < kRows; ++i) {  // rows through the middle of the box, ±5 wide: they bind
+    row_lower[static_cast<size_t>(i)] = Scalar(-5);
+    row_upper[static_cast<size_t>(i)] = Scalar(5);
+  }
+  for (int i = 0; i < 60; ++i) {
+    f[static_cast<size_t>(i)] = static_cast<Scalar>(qp.linear(i));
+    lb[static_cast<size_t>(i)] = static_cast<Scalar>(qp.lower(i));
+    ub[static_cast<size_t>(i)] = static_cast<Scalar>(qp.upper(i));
+  }
+  auto workspace = std::make_unique<RowsQpWorkspace<Scalar, 60, kRows>>();
+  const RowsQpData<Scalar, 60, kRows> data{h.data(), j.data(), g.data()};
+  const RowsQpSettings<Scalar> settings;
+  const long before = g_allocations.load();
+  const RowsQpInfo info = SolveRowsQp<Scalar, 60, kRows>(data, f.data(), lb.data(), ub.data(), row_lower.data(), row_upper.data(),
+                                                         settings, *workspace, u.data());
+  CHECK(g_allocations.load() == before);
+  CHECK(info.status != SolveStatus::kInvalidInput);
+  CHECK(info.iterations > 10);
+}
+
+TEST_CASE("SolveRowsQp: no heap allocation, double and float") {
+  const auto all = qp_data::LoadAllQpInstances(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp");
+  for (const auto& qp : all) {
+    if (qp.name != "stress_t00.00") continue;
+    CheckRowsNoAllocation<double>(qp);
+    CheckRowsNoAllocation<float>(qp);
   }
 }
 

@@ -18,6 +18,8 @@ enum class SolveStatus : std::uint8_t {
                       ///< size (of the gradient in the solver, of the data K z + k0 or f in a step)
                       ///< alone keeps the bound above the tolerance; SolveInfo::optimality includes
                       ///< it and bounds the error; safe to apply (double only)
+  kInfeasible,        ///< hard constraint rows with no point in common with the input bounds
+                      ///< (rows_qp.hpp); output within the input bounds, rows possibly violated
 };
 
 /// Short name for logs (no std::string, no allocation).
@@ -27,6 +29,7 @@ enum class SolveStatus : std::uint8_t {
     case SolveStatus::kMaxIterations: return "max_iterations";
     case SolveStatus::kInvalidInput: return "invalid_input";
     case SolveStatus::kSolvedInaccurate: return "solved_inaccurate";
+    case SolveStatus::kInfeasible: return "infeasible";
   }
   return "unknown";
 }

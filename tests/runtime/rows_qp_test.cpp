@@ -1,0 +1,334 @@
+// SolveRowsQp (general inequality rows besides the box): against a constructed optimum, an
+// independent interior-point solver (tests/support/reference_rows_qp.hpp), the box solver's exact
+// thesis instances, and on infeasible, degenerate, capped and invalid input.
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "../../bench/qp_instances.hpp"
+#include "../support/reference_rows_qp.hpp"
+#include "holdfast/runtime/rows_qp.hpp"
+
+namespace holdfast::runtime {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// One instance in host form, with everything SolveRowsQp and the reference need.
+struct RowsInstance {
+  Eigen::MatrixXd hessian, inverse_factor;               // H, L⁻ᵀ (column-major)
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows;  // G
+  Eigen::VectorXd linear, lower, upper, row_lower, row_upper;
+
+  void Factor() {
+    const Eigen::LLT<Eigen::MatrixXd> llt(hessian);
+    REQUIRE(llt.info() == Eigen::Success);
+    const Eigen::MatrixXd l = llt.matrixL();
+    const Eigen::MatrixXd l_inverse = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(l.rows(), l.cols()));
+    inverse_factor = l_inverse.transpose();
+  }
+  /// The reference's A x ≤ b: the box and every finite row bound.
+  test::InteriorPointResult Reference() const {
+    const int n = static_cast<int>(hessian.rows());
+    std::vector<Eigen::VectorXd> a;
+    std::vector<double> b;
+    for (int i = 0; i < n; ++i) {
+      a.push_back(Eigen::VectorXd::Unit(n, i));
+      b.push_back(upper(i));
+      a.push_back(-Eigen::VectorXd::Unit(n, i));
+      b.push_back(-lower(i));
+    }
+    for (int i = 0; i < rows.rows(); ++i) {
+      if (row_upper(i) < kInf) {
+        a.push_back(rows.row(i).transpose());
+        b.push_back(row_upper(i));
+      }
+      if (row_lower(i) > -kInf) {
+        a.push_back(-rows.row(i).transpose());
+        b.push_back(-row_lower(i));
+      }
+    }
+    Eigen::MatrixXd A(static_cast<int>(a.size()), n);
+    Eigen::VectorXd bv(static_cast<int>(b.size()));
+    for (size_t k = 0; k < a.size(); ++k) {
+      A.row(static_cast<int>(k)) = a[k].transpose();
+      bv(static_cast<int>(k)) = b[k];
+    }
+    return test::SolveInteriorPoint(hessian, linear, A, bv);
+  }
+};
+
+template <int Nz, int Nc>
+RowsQpInfo Solve(const RowsInstance& p, Eigen::VectorXd& u, const RowsQpSettings<double>& settings = {}) {
+  auto w = std::make_unique<RowsQpWorkspace<double, Nz, Nc>>();
+  const RowsQpData<double, Nz, Nc> data{p.hessian.data(), p.inverse_factor.data(), Nc > 0 ? p.rows.data() : nullptr};
+  u.resize(Nz);
+  return SolveRowsQp<double, Nz, Nc>(data, p.linear.data(), p.lower.data(), p.upper.data(), p.row_lower.data(),
+                                     p.row_upper.data(), settings, *w, u.data());
+}
+
+Eigen::MatrixXd RandomSpd(std::mt19937& rng, int n, double condition) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd q(n, n);
+  for (int i = 0; i < n * n; ++i) q.data()[i] = normal(rng);
+  const Eigen::MatrixXd orthogonal = q.householderQr().householderQ();
+  Eigen::VectorXd eigenvalues(n);
+  for (int i = 0; i < n; ++i) eigenvalues(i) = std::pow(condition, n > 1 ? static_cast<double>(i) / (n - 1) : 0.0);
+  Eigen::MatrixXd h = orthogonal * eigenvalues.asDiagonal() * orthogonal.transpose();
+  return 0.5 * (h + h.transpose());
+}
+
+/// A random instance: box [-1, 1]^Nz, Nc random rows whose bounds contain a point of the box's
+/// interior (so the instance is feasible), some one-sided, and a linear term large enough that
+/// many constraints bind.
+template <int Nz, int Nc>
+RowsInstance RandomInstance(std::mt19937& rng, double condition) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  RowsInstance p;
+  p.hessian = RandomSpd(rng, Nz, condition);
+  p.Factor();
+  p.rows.resize(Nc, Nz);
+  for (int i = 0; i < Nc * Nz; ++i) p.rows.data()[i] = normal(rng);
+  p.lower = Eigen::VectorXd::Constant(Nz, -1.0);
+  p.upper = Eigen::VectorXd::Constant(Nz, 1.0);
+  Eigen::VectorXd inside(Nz);
+  for (int i = 0; i < Nz; ++i) inside(i) = 0.8 * (2.0 * unit(rng) - 1.0);
+  p.row_lower.resize(Nc);
+  p.row_upper.resize(Nc);
+  for (int i = 0; i < Nc; ++i) {
+    const double value = p.rows.row(i).dot(inside);
+    const double kind = unit(rng);
+    p.row_lower(i) = kind < 0.25 ? -kInf : value - 0.5 * unit(rng);
+    p.row_upper(i) = kind > 0.75 ? kInf : value + 0.5 * unit(rng);
+  }
+  p.linear.resize(Nz);
+  for (int i = 0; i < Nz; ++i) p.linear(i) = 3.0 * condition * normal(rng) / std::sqrt(static_cast<double>(Nz));
+  return p;
+}
+
+TEST_CASE("SolveRowsQp: a constructed optimum with box and row constraints active, to 1e-9") {
+  // x* with two box bounds and three rows active (two upper, one lower), the other rows strictly
+  // inside; f from the KKT conditions with positive multipliers: x* is the unique optimum.
+  constexpr int kNz = 7, kNc = 5;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 50; ++trial) {
+    CAPTURE(trial);
+    RowsInstance p;
+    p.hessian = RandomSpd(rng, kNz, 100.0);
+    p.Factor();
+    p.rows.resize(kNc, kNz);
+    for (int i = 0; i < kNc * kNz; ++i) p.rows.data()[i] = normal(rng);
+    p.lower = Eigen::VectorXd::Constant(kNz, -2.0);
+    p.upper = Eigen::VectorXd::Constant(kNz, 2.0);
+    Eigen::VectorXd x(kNz);
+    for (int i = 0; i < kNz; ++i) x(i) = 0.5 * normal(rng) / 3.0;
+    x(0) = p.upper(0);
+    x(1) = p.lower(1);
+    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(kNz);  // ∇ = −Σ λ_i ∂(constraint ≤)/∂x
+    gradient(0) -= 0.5 + std::abs(normal(rng));             // upper bound of x0: H x + f = −λ e_0
+    gradient(1) += 0.5 + std::abs(normal(rng));             // lower bound of x1: H x + f = +λ e_1
+    p.row_lower.resize(kNc);
+    p.row_upper.resize(kNc);
+    for (int i = 0; i < kNc; ++i) {
+      const double value = p.rows.row(i).dot(x);
+      const double lambda = 0.5 + std::abs(normal(rng));
+      if (i < 2) {  // upper active
+        p.row_upper(i) = value;
+        p.row_lower(i) = value - 1.0;
+        gradient -= lambda * p.rows.row(i).transpose();
+      } else if (i == 2) {  // lower active
+        p.row_lower(i) = value;
+        p.row_upper(i) = kInf;
+        gradient += lambda * p.rows.row(i).transpose();
+      } else {  // inactive, strictly
+        p.row_lower(i) = value - 0.3;
+        p.row_upper(i) = value + 0.3;
+      }
+    }
+    p.linear = gradient - p.hessian * x;
+    Eigen::VectorXd u;
+    const RowsQpInfo info = Solve<kNz, kNc>(p, u);
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK(info.active == 5);
+    CHECK((u - x).cwiseAbs().maxCoeff() <= 1e-9);
+    CHECK(info.violation <= 1e-9);
+  }
+}
+
+TEST_CASE("SolveRowsQp: 300 random instances agree with the interior-point reference to 1e-7") {
+  std::mt19937 rng(2026);
+  int binding_rows = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    CAPTURE(trial);
+    const double condition = trial % 3 == 0 ? 1e4 : trial % 3 == 1 ? 1e2 : 10.0;
+    const RowsInstance p = RandomInstance<10, 8>(rng, condition);
+    Eigen::VectorXd u;
+    const RowsQpInfo info = Solve<10, 8>(p, u);
+    const test::InteriorPointResult reference = p.Reference();
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK((u - reference.x).cwiseAbs().maxCoeff() <= 1e-7);
+    CHECK((u.array() >= p.lower.array()).all());
+    CHECK((u.array() <= p.upper.array()).all());
+    const Eigen::VectorXd gu = p.rows * u;
+    for (int i = 0; i < 8; ++i) {
+      CHECK(gu(i) <= p.row_upper(i) + 1e-9 * p.rows.row(i).norm());
+      CHECK(gu(i) >= p.row_lower(i) - 1e-9 * p.rows.row(i).norm());
+      binding_rows += (std::abs(gu(i) - p.row_upper(i)) < 1e-9 || std::abs(gu(i) - p.row_lower(i)) < 1e-9) ? 1 : 0;
+    }
+  }
+  CHECK(binding_rows > 300);  // the rows decide: on average more than one binds per instance
+}
+
+TEST_CASE("SolveRowsQp with no rows: the thesis instances' exact solutions to 1e-6 N") {
+  const std::vector<qp_data::QpInstance> all = qp_data::LoadAllQpInstances(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp");
+  REQUIRE(all.size() == 50);
+  RowsInstance p;
+  p.hessian = all.front().hessian;
+  p.Factor();
+  p.row_lower.resize(0);
+  p.row_upper.resize(0);
+  int hard = 0;
+  for (const auto& qp : all) {
+    CAPTURE(qp.name);
+    p.linear = qp.linear;
+    p.lower = qp.lower;
+    p.upper = qp.upper;
+    Eigen::VectorXd u;
+    const RowsQpInfo info = Solve<60, 0>(p, u);
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK((u - qp.solution).cwiseAbs().maxCoeff() <= 1e-6);
+    hard += qp.num_active > 10 ? 1 : 0;
+  }
+  CHECK(hard > 0);
+}
+
+/// The instance with variable k fixed at `value` and eliminated (the rows' bounds shifted), for the
+/// interior-point reference, which needs a strict interior that an equality row does not leave.
+RowsInstance Eliminate(const RowsInstance& p, int k, double value) {
+  const int n = static_cast<int>(p.hessian.rows());
+  std::vector<int> keep;
+  for (int i = 0; i < n; ++i) {
+    if (i != k) keep.push_back(i);
+  }
+  const int r = static_cast<int>(keep.size());
+  RowsInstance q;
+  q.hessian.resize(r, r);
+  q.linear.resize(r);
+  q.lower.resize(r);
+  q.upper.resize(r);
+  q.rows.resize(p.rows.rows(), r);
+  for (int a = 0; a < r; ++a) {
+    for (int b = 0; b < r; ++b) q.hessian(a, b) = p.hessian(keep[a], keep[b]);
+    q.linear(a) = p.linear(keep[a]) + p.hessian(keep[a], k) * value;
+    q.lower(a) = p.lower(keep[a]);
+    q.upper(a) = p.upper(keep[a]);
+    for (int i = 0; i < p.rows.rows(); ++i) q.rows(i, a) = p.rows(i, keep[a]);
+  }
+  q.row_lower = p.row_lower - p.rows.col(k) * value;
+  q.row_upper = p.row_upper - p.rows.col(k) * value;
+  return q;
+}
+
+TEST_CASE("SolveRowsQp: duplicate and scaled rows, an equality row and a row on a box bound") {
+  std::mt19937 rng(5);
+  int equality_binding = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    CAPTURE(trial);
+    RowsInstance p = RandomInstance<6, 5>(rng, 50.0);
+    p.rows.row(1) = p.rows.row(0);  // the same row twice, same bounds
+    p.row_lower(1) = p.row_lower(0);
+    p.row_upper(1) = p.row_upper(0);
+    p.rows.row(2) = 2.0 * p.rows.row(0);  // a scaled copy with the scaled bounds
+    p.row_lower(2) = 2.0 * p.row_lower(0);
+    p.row_upper(2) = 2.0 * p.row_upper(0);
+    p.rows.row(3) = Eigen::RowVectorXd::Unit(6, 4);  // x4 = 0.25 by a row (an equality)
+    p.row_lower(3) = 0.25;
+    p.row_upper(3) = 0.25;
+    p.rows.row(4) = Eigen::RowVectorXd::Unit(6, 0);  // x0 ≤ 1 again: the box's own bound as a row
+    p.row_lower(4) = -kInf;
+    p.row_upper(4) = 1.0;
+    Eigen::VectorXd u;
+    const RowsQpInfo info = Solve<6, 5>(p, u);
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK(std::abs(u(4) - 0.25) <= 1e-12);
+    const Eigen::VectorXd reference = Eliminate(p, 4, 0.25).Reference().x;
+    Eigen::VectorXd rest(5);
+    rest << u.head(4), u.tail(1);
+    CHECK((rest - reference).cwiseAbs().maxCoeff() <= 1e-7);
+    equality_binding += info.active >= 1 ? 1 : 0;
+  }
+  CHECK(equality_binding == 100);
+}
+
+TEST_CASE("SolveRowsQp: infeasible rows, the iteration cap and invalid input give a finite output within the box") {
+  std::mt19937 rng(8);
+  RowsInstance p = RandomInstance<6, 3>(rng, 10.0);
+  Eigen::VectorXd u;
+  REQUIRE(Solve<6, 3>(p, u).status == SolveStatus::kConverged);
+
+  SUBCASE("a row beyond the box") {
+    p.rows.row(0) = Eigen::RowVectorXd::Unit(6, 2) + Eigen::RowVectorXd::Unit(6, 3);
+    p.row_lower(0) = 2.5;  // x2 + x3 ≥ 2.5 with both in [-1, 1]
+    p.row_upper(0) = kInf;
+    const RowsQpInfo info = Solve<6, 3>(p, u);
+    CHECK(info.status == SolveStatus::kInfeasible);
+    CHECK(u.allFinite());
+    CHECK((u.array() >= -1.0).all());
+    CHECK((u.array() <= 1.0).all());
+  }
+  SUBCASE("two rows that contradict each other") {
+    p.rows.row(1) = -p.rows.row(0);
+    p.row_lower(0) = 0.1;
+    p.row_upper(0) = kInf;
+    p.row_lower(1) = 0.1;  // −g x ≥ 0.1 and g x ≥ 0.1
+    p.row_upper(1) = kInf;
+    CHECK(Solve<6, 3>(p, u).status == SolveStatus::kInfeasible);
+    CHECK((u.array().abs() <= 1.0).all());
+  }
+  SUBCASE("the cap") {
+    RowsQpSettings<double> settings;
+    settings.max_iterations = 1;
+    const RowsQpInfo info = Solve<6, 3>(p, u, settings);
+    if (info.iterations >= 1) {
+      CHECK(info.status == SolveStatus::kMaxIterations);
+      CHECK(info.iterations == 1);
+    }
+    CHECK((u.array().abs() <= 1.0).all());
+  }
+  SUBCASE("NaN in f, a row bound or G; lower > upper on a row") {
+    const auto expect_invalid = [&](const RowsInstance& q) {
+      const RowsQpInfo info = Solve<6, 3>(q, u);
+      CHECK(info.status == SolveStatus::kInvalidInput);
+      CHECK(u.cwiseAbs().maxCoeff() == 0.0);  // the projection of 0 onto [-1, 1]^6
+    };
+    RowsInstance q = p;
+    q.linear(3) = std::nan("");
+    expect_invalid(q);
+    q = p;
+    q.row_upper(1) = std::nan("");
+    expect_invalid(q);
+    q = p;
+    q.rows(2, 2) = std::nan("");
+    expect_invalid(q);
+    q = p;
+    q.row_lower(0) = 1.0;
+    q.row_upper(0) = 0.0;
+    expect_invalid(q);
+    q = p;
+    q.rows.row(2).setZero();
+    expect_invalid(q);
+  }
+}
+
+}  // namespace
+}  // namespace holdfast::runtime
