@@ -30,8 +30,6 @@
 #include <benchmark/benchmark.h>
 #include <nlopt.hpp>
 
-#include <Eigen/Cholesky>
-
 #include "holdfast/runtime/box_qp.hpp"
 #include "holdfast/runtime/rows_qp.hpp"
 #include "qp_instances.hpp"
@@ -47,7 +45,6 @@ struct Context {
   std::vector<QpInstance> instances;
   QpOffline offline;
   Eigen::Matrix<float, 60, 60> hessian_float, inverse_float;
-  Eigen::Matrix<double, 60, 60> inverse_factor;  // L⁻ᵀ, H = L Lᵀ (rows_qp.hpp)
 };
 
 Context& Ctx() {
@@ -183,7 +180,7 @@ void SolveDouble(benchmark::State& state, const QpInstance* qp, int mode) {
 }
 
 void SolveRowsNoRows(benchmark::State& state, const QpInstance* qp) {
-  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().inverse_factor.data(), nullptr};
+  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().offline.inverse_hessian.data(), nullptr, nullptr};
   const RowsQpSettings<double> settings;
   auto workspace = std::make_unique<RowsQpWorkspace<double, 60, 0>>();
   Vector u;
@@ -434,11 +431,6 @@ int main(int argc, char** argv) {
   ctx.offline = holdfast::qp_data::ComputeOffline(ctx.instances.front().hessian);
   ctx.hessian_float = ctx.offline.hessian.cast<float>();
   ctx.inverse_float = ctx.offline.inverse_hessian.cast<float>();
-  {
-    const Eigen::LLT<Eigen::MatrixXd> llt(ctx.offline.hessian);
-    const Eigen::MatrixXd l = llt.matrixL();
-    ctx.inverse_factor = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(60, 60)).transpose();
-  }
 
   Register("matvec60", "kernel", "", "", benchmark::RegisterBenchmark("matvec60", MatVec60));
   Register("matvec60_map", "kernel", "", "", benchmark::RegisterBenchmark("matvec60_map", MatVec60Map));

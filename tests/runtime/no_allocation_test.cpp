@@ -197,17 +197,22 @@ TEST_CASE("SolveBoxQp, SolveBoxQpFromMinimiser: no heap allocation in any phase,
 template <typename Scalar>
 void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
   constexpr int kRows = 20;
-  const Eigen::LLT<Eigen::MatrixXd> llt(qp.hessian);
-  const Eigen::MatrixXd l = llt.matrixL();
-  const Eigen::MatrixXd j0 = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(60, 60)).transpose();
+  const Eigen::MatrixXd m = Eigen::LLT<Eigen::MatrixXd>(qp.hessian).solve(Eigen::MatrixXd::Identity(60, 60));
   std::mt19937 rng(3);
   std::normal_distribution<double> normal;
-  std::vector<Scalar> h(60 * 60), j(60 * 60), g(kRows * 60), row_lower(kRows), row_upper(kRows), f(60), lb(60), ub(60), u(60);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g_double(kRows, 60);
+  for (int k = 0; k < kRows * 60; ++k) g_double.data()[k] = normal(rng);
+  const Eigen::MatrixXd mg_double = m * g_double.transpose();
+  std::vector<Scalar> h(60 * 60), mv(60 * 60), g(kRows * 60), mg(kRows * 60), row_lower(kRows), row_upper(kRows), f(60), lb(60),
+      ub(60), u(60);
   for (int k = 0; k < 60 * 60; ++k) {
     h[static_cast<size_t>(k)] = static_cast<Scalar>(qp.hessian.data()[k]);
-    j[static_cast<size_t>(k)] = static_cast<Scalar>(j0.data()[k]);
+    mv[static_cast<size_t>(k)] = static_cast<Scalar>(m.data()[k]);
   }
-  for (auto& v : g) v = static_cast<Scalar>(normal(rng));
+  for (int k = 0; k < kRows * 60; ++k) {
+    g[static_cast<size_t>(k)] = static_cast<Scalar>(g_double.data()[k]);
+    mg[static_cast<size_t>(k)] = static_cast<Scalar>(mg_double.data()[k]);
+  }
   for (int i = 0; i < kRows; ++i) {  // rows through the middle of the box, ±5 wide: they bind
     row_lower[static_cast<size_t>(i)] = Scalar(-5);
     row_upper[static_cast<size_t>(i)] = Scalar(5);
@@ -218,7 +223,7 @@ void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
     ub[static_cast<size_t>(i)] = static_cast<Scalar>(qp.upper(i));
   }
   auto workspace = std::make_unique<RowsQpWorkspace<Scalar, 60, kRows>>();
-  const RowsQpData<Scalar, 60, kRows> data{h.data(), j.data(), g.data()};
+  const RowsQpData<Scalar, 60, kRows> data{h.data(), mv.data(), g.data(), mg.data()};
   const RowsQpSettings<Scalar> settings;
   const long before = g_allocations.load();
   const RowsQpInfo info = SolveRowsQp<Scalar, 60, kRows>(data, f.data(), lb.data(), ub.data(), row_lower.data(), row_upper.data(),

@@ -24,17 +24,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// One instance in host form, with everything SolveRowsQp and the reference need.
 struct RowsInstance {
-  Eigen::MatrixXd hessian, inverse_factor;               // H, L⁻ᵀ (column-major)
+  Eigen::MatrixXd hessian, inverse_hessian, inverse_hessian_rows;  // H, M = H⁻¹, M Gᵀ (column-major)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows;  // G
   Eigen::VectorXd linear, lower, upper, row_lower, row_upper;
 
   void Factor() {
     const Eigen::LLT<Eigen::MatrixXd> llt(hessian);
     REQUIRE(llt.info() == Eigen::Success);
-    const Eigen::MatrixXd l = llt.matrixL();
-    const Eigen::MatrixXd l_inverse = l.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(l.rows(), l.cols()));
-    inverse_factor = l_inverse.transpose();
+    inverse_hessian = llt.solve(Eigen::MatrixXd::Identity(hessian.rows(), hessian.cols()));
+    inverse_hessian = (0.5 * (inverse_hessian + inverse_hessian.transpose())).eval();
   }
+  /// M Gᵀ, once the rows are set.
+  void RowMaps() { inverse_hessian_rows = inverse_hessian * rows.transpose(); }
   /// The reference's A x ≤ b: the box and every finite row bound.
   test::InteriorPointResult Reference() const {
     const int n = static_cast<int>(hessian.rows());
@@ -69,10 +70,13 @@ struct RowsInstance {
 template <int Nz, int Nc>
 RowsQpInfo Solve(const RowsInstance& p, Eigen::VectorXd& u, const RowsQpSettings<double>& settings = {}) {
   auto w = std::make_unique<RowsQpWorkspace<double, Nz, Nc>>();
-  const RowsQpData<double, Nz, Nc> data{p.hessian.data(), p.inverse_factor.data(), Nc > 0 ? p.rows.data() : nullptr};
+  RowsInstance q = p;
+  if (Nc > 0) q.RowMaps();
+  const RowsQpData<double, Nz, Nc> data{q.hessian.data(), q.inverse_hessian.data(), Nc > 0 ? q.rows.data() : nullptr,
+                                        Nc > 0 ? q.inverse_hessian_rows.data() : nullptr};
   u.resize(Nz);
-  return SolveRowsQp<double, Nz, Nc>(data, p.linear.data(), p.lower.data(), p.upper.data(), p.row_lower.data(),
-                                     p.row_upper.data(), settings, *w, u.data());
+  return SolveRowsQp<double, Nz, Nc>(data, q.linear.data(), q.lower.data(), q.upper.data(), q.row_lower.data(),
+                                     q.row_upper.data(), settings, *w, u.data());
 }
 
 Eigen::MatrixXd RandomSpd(std::mt19937& rng, int n, double condition) {
@@ -268,6 +272,26 @@ TEST_CASE("SolveRowsQp: duplicate and scaled rows, an equality row and a row on 
     equality_binding += info.active >= 1 ? 1 : 0;
   }
   CHECK(equality_binding == 100);
+}
+
+TEST_CASE("SolveRowsQp: more constraints through the optimum than variables (a degenerate vertex)") {
+  // min ½‖U − (1, 1)‖² with U0 ≤ 0, U1 ≤ 0, U0 + U1 ≤ 0 and U0 − U1 ≤ 0 as rows, and the box
+  // [−1, 1]²: the optimum (0, 0) has four rows through it, two of them independent.
+  RowsInstance p;
+  p.hessian = Eigen::MatrixXd::Identity(2, 2);
+  p.Factor();
+  p.linear = -Eigen::VectorXd::Ones(2);
+  p.lower = -Eigen::VectorXd::Ones(2);
+  p.upper = Eigen::VectorXd::Ones(2);
+  p.rows.resize(4, 2);
+  p.rows << 1, 0, 0, 1, 1, 1, 1, -1;
+  p.row_lower = Eigen::VectorXd::Constant(4, -kInf);
+  p.row_upper = Eigen::VectorXd::Zero(4);
+  Eigen::VectorXd u;
+  const RowsQpInfo info = Solve<2, 4>(p, u);
+  CHECK(info.status == SolveStatus::kConverged);
+  CHECK(info.active <= 2);
+  CHECK(u.cwiseAbs().maxCoeff() <= 1e-12);
 }
 
 TEST_CASE("SolveRowsQp: infeasible rows, the iteration cap and invalid input give a finite output within the box") {

@@ -9,16 +9,18 @@
 /// solver alone, not yet emitted into generated controllers; box-only controllers keep
 /// box_qp.hpp, which this file does not touch.
 ///
-/// Method: the dual active-set method of Goldfarb & Idnani (1983) in its product form, as in
-/// Powell's ZQPCVX and Turlach's QuadProg. Every constraint is written nᵀU ≥ b (a lower box bound
-/// n = e_i, an upper one n = −e_i, b = −ub_i; a row n = ±g_i). With H = L Lᵀ the solver keeps
-/// J = L⁻ᵀ Q and an upper triangular R with Jᵀ N_A = [R; 0] for the active normals N_A; it starts
-/// at the unconstrained minimiser −H⁻¹f = −J₀J₀ᵀf with no constraint active, and every iterate is
-/// the exact optimum of the QP restricted to its active set with multipliers ≥ 0. An iteration
-/// adds the most violated constraint (violation / ‖n‖), or, when an active multiplier reaches zero
-/// on the way, drops that one and goes on towards the same constraint. The dual objective rises,
-/// so no active set repeats (in exact arithmetic); J and R are updated by Givens rotations, never
-/// refactorised: O(Nz²) per add or drop (plus Nc·Nz to evaluate the rows per added constraint).
+/// Method: the dual active-set method of Goldfarb & Idnani (1983) in the metric of M = H⁻¹, the
+/// form of the box solver's Phase 2 (detail/box_qp_active_set.hpp, docs/solver.md §4) extended to
+/// rows. Every constraint is written nᵀU ≥ b (a lower box bound n = e_i, an upper one n = −e_i,
+/// b = −ub_i; a row n = ±g_i). Every iterate is the exact optimum on its working set A with
+/// multipliers u ≥ 0: U = U_unc + M N_A u, U_unc = −M f. With S = N_Aᵀ M N_A = RᵀR the solver keeps
+/// R, T = R⁻¹ and P = M N_A R⁻¹. For a candidate n: r = Pᵀn (a row of P for a box bound), the
+/// active multipliers' rate z = T r, the primal step s = M n − P r (M n a column of M, or of the
+/// offline M Gᵀ for a row) and the Schur complement nᵀMn − ‖r‖², by which nᵀU rises per unit of
+/// the new multiplier. It adds the most violated constraint (violation / ‖n‖), or, when an active
+/// multiplier reaches zero on the way, drops that one and goes on towards the same constraint.
+/// The dual objective rises, so no working set repeats (in exact arithmetic). Per iteration
+/// ≈ a²/2 + 2a·Nz multiply-adds for the step and Nc·Nz to evaluate the rows; O(a·Nz) per drop.
 ///
 /// Statuses: kConverged when no constraint is violated by more than settings.tolerance (in the
 /// constraint's own units divided by ‖n‖, i.e. as a distance in U); kInfeasible when a violated
@@ -34,7 +36,7 @@
 /// multiplier); the tests check the result against an independent interior-point solver.
 ///
 /// Onboard rules: header-only, Eigen + standard library, no heap, no exceptions, no statics,
-/// every loop bounded by Nz, Nc or settings.max_iterations. H, L⁻ᵀ and G are read through maps.
+/// every loop bounded by Nz, Nc or settings.max_iterations. H, M, G and M Gᵀ are read in place.
 
 #include <cmath>
 #include <cstddef>
@@ -44,17 +46,18 @@
 #include <Eigen/Core>
 
 #include "holdfast/runtime/box_qp_types.hpp"
+#include "holdfast/runtime/dense_cholesky.hpp"
 #include "holdfast/runtime/status.hpp"
 
 namespace holdfast::runtime {
 
-/// The offline part: views over caller-owned arrays (column-major Nz×Nz for H and L⁻ᵀ, row-major
-/// Nc×Nz for G), not copies.
+/// The offline part: views over caller-owned arrays (column-major, not copies).
 template <typename Scalar, int Nz, int Nc>
 struct RowsQpData {
-  const Scalar* hessian;         ///< H, symmetric positive definite
-  const Scalar* inverse_factor;  ///< J₀ = L⁻ᵀ, upper triangular, H = L Lᵀ (column-major)
-  const Scalar* rows;            ///< G (row-major, Nc×Nz); may be nullptr when Nc = 0
+  const Scalar* hessian;               ///< H (Nz×Nz), symmetric positive definite
+  const Scalar* inverse_hessian;       ///< M = H⁻¹ (Nz×Nz)
+  const Scalar* rows;                  ///< G (Nc×Nz, row-major: row i contiguous); nullptr when Nc = 0
+  const Scalar* inverse_hessian_rows;  ///< M Gᵀ (Nz×Nc, column i = M g_i); nullptr when Nc = 0
 };
 
 template <typename Scalar>
@@ -78,9 +81,10 @@ struct RowsQpInfo {
 template <typename Scalar, int Nz, int Nc>
 struct RowsQpWorkspace {
   static constexpr int kConstraints = 2 * Nz + 2 * Nc;
-  alignas(64) Scalar j[Nz * Nz];  ///< J = L⁻ᵀ Q
-  alignas(64) Scalar r[Nz * Nz];  ///< R (upper triangular, leading num_active columns)
-  alignas(64) WorkVector<Scalar, Nz> x, d, z, dual_step, multipliers;
+  alignas(64) Scalar basis[Nz * Nz];           ///< P = M N_A R⁻¹ (leading num_active columns)
+  alignas(64) Scalar inverse_factor[Nz * Nz];  ///< T = R⁻¹ (upper triangular)
+  alignas(64) Scalar factor[Nz * Nz];          ///< R (upper triangular), S = RᵀR
+  alignas(64) WorkVector<Scalar, Nz> x, step, row, direction, multipliers;
   alignas(64) Scalar row_value[Nc > 0 ? Nc : 1];
   alignas(64) Scalar row_norm[Nc > 0 ? Nc : 1];
   int active_index[Nz];
@@ -98,29 +102,23 @@ struct RowsQpConstraints {
   const Scalar* ub;
   const Scalar* row_lower;
   const Scalar* row_upper;
-  const Scalar* g;  // G, row-major
+  const Scalar* g;   // G, row-major
+  const Scalar* m;   // M, column-major
+  const Scalar* mg;  // M Gᵀ, column-major
 
-  static constexpr int Kind(int c) noexcept { return c < Nz ? 0 : c < 2 * Nz ? 1 : c < 2 * Nz + Nc ? 2 : 3; }
+  static constexpr bool IsBox(int c) noexcept { return c < 2 * Nz; }
+  static constexpr Scalar Sign(int c) noexcept { return (c < Nz || (c >= 2 * Nz && c < 2 * Nz + Nc)) ? Scalar(1) : Scalar(-1); }
   static constexpr int Index(int c) noexcept { return c < Nz ? c : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c - 2 * Nz : c - 2 * Nz - Nc; }
   /// b of constraint c (−infinity: absent).
   Scalar Bound(int c) const noexcept {
     const int i = Index(c);
-    switch (Kind(c)) {
-      case 0: return lb[i];
-      case 1: return -ub[i];
-      case 2: return row_lower[i];
-      default: return -row_upper[i];
-    }
+    return c < Nz ? lb[i] : c < 2 * Nz ? -ub[i] : c < 2 * Nz + Nc ? row_lower[i] : -row_upper[i];
   }
-  /// nᵀv for a vector v (row values of G v given for rows: gv).
-  Scalar Dot(int c, const Scalar* v, const Scalar* gv) const noexcept {
-    const int i = Index(c);
-    switch (Kind(c)) {
-      case 0: return v[i];
-      case 1: return -v[i];
-      case 2: return gv[i];
-      default: return -gv[i];
-    }
+  /// nᵀU, given U and the row values G U.
+  Scalar Value(int c, const Scalar* u, const Scalar* gu) const noexcept { return Sign(c) * (IsBox(c) ? u[Index(c)] : gu[Index(c)]); }
+  /// The column M n without its sign: M_{:,i} or (M Gᵀ)_{:,i}.
+  const Scalar* MColumn(int c) const noexcept {
+    return (IsBox(c) ? m : mg) + static_cast<std::ptrdiff_t>(Index(c)) * Nz;
   }
   Scalar RowDot(int i, const Scalar* v) const noexcept {
     Scalar s = Scalar(0);
@@ -128,49 +126,9 @@ struct RowsQpConstraints {
     for (int k = 0; k < Nz; ++k) s += gi[k] * v[k];
     return s;
   }
-  /// d = Jᵀ n.
-  void Project(int c, const Scalar* j, Scalar* d) const noexcept {
-    const int i = Index(c);
-    const int kind = Kind(c);
-    if (kind < 2) {
-      const Scalar sign = kind == 0 ? Scalar(1) : Scalar(-1);
-      for (int col = 0; col < Nz; ++col) d[col] = sign * j[static_cast<std::ptrdiff_t>(col) * Nz + i];
-    } else {
-      const Scalar sign = kind == 2 ? Scalar(1) : Scalar(-1);
-      const Scalar* gi = g + static_cast<std::ptrdiff_t>(i) * Nz;
-      for (int col = 0; col < Nz; ++col) {
-        const Scalar* jc = j + static_cast<std::ptrdiff_t>(col) * Nz;
-        Scalar s = Scalar(0);
-        for (int k = 0; k < Nz; ++k) s += jc[k] * gi[k];
-        d[col] = sign * s;
-      }
-    }
-  }
+  /// nᵀ v.
+  Scalar NormalDot(int c, const Scalar* v) const noexcept { return Sign(c) * (IsBox(c) ? v[Index(c)] : RowDot(Index(c), v)); }
 };
-
-/// Rotates columns p, q of the column-major n×n array a: (a_p, a_q) ← (c a_p + s a_q, −s a_p + c a_q).
-template <typename Scalar, int N>
-void RotateColumnPair(Scalar* a, int p, int q, Scalar c, Scalar s) noexcept {
-  Scalar* ap = a + static_cast<std::ptrdiff_t>(p) * N;
-  Scalar* aq = a + static_cast<std::ptrdiff_t>(q) * N;
-  for (int k = 0; k < N; ++k) {
-    const Scalar x = ap[k], y = aq[k];
-    ap[k] = c * x + s * y;
-    aq[k] = -s * x + c * y;
-  }
-}
-
-template <typename Scalar>
-void Givens(Scalar a, Scalar b, Scalar& c, Scalar& s, Scalar& h) noexcept {
-  h = std::hypot(a, b);
-  if (h == Scalar(0)) {
-    c = Scalar(1);
-    s = Scalar(0);
-  } else {
-    c = a / h;
-    s = b / h;
-  }
-}
 
 }  // namespace detail
 
@@ -183,6 +141,8 @@ template <typename Scalar, int Nz, int Nc>
                                      Scalar* solution) noexcept {
   static_assert(Nz > 0 && Nc >= 0, "SolveRowsQp: Nz > 0, Nc >= 0");
   using std::abs;
+  using Constraints = detail::RowsQpConstraints<Scalar, Nz, Nc>;
+  using MatrixMap = Eigen::Map<Eigen::Matrix<Scalar, Nz, Nz>>;
   constexpr Scalar kInfinity = std::numeric_limits<Scalar>::infinity();
   constexpr int kConstraints = RowsQpWorkspace<Scalar, Nz, Nc>::kConstraints;
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
@@ -190,8 +150,8 @@ template <typename Scalar, int Nz, int Nc>
   RowsQpInfo info;
 
   // Validation (NaN fails every comparison written this way).
-  bool valid = settings.max_iterations >= 0 && settings.tolerance > Scalar(0) && limit > Scalar(0) &&
-               data.hessian != nullptr && data.inverse_factor != nullptr && (Nc == 0 || data.rows != nullptr);
+  bool valid = settings.max_iterations >= 0 && settings.tolerance > Scalar(0) && limit > Scalar(0) && data.hessian != nullptr &&
+               data.inverse_hessian != nullptr && (Nc == 0 || (data.rows != nullptr && data.inverse_hessian_rows != nullptr));
   for (int i = 0; valid && i < Nz; ++i) {
     valid = abs(linear[i]) <= limit && abs(lower[i]) <= limit && abs(upper[i]) <= limit && lower[i] <= upper[i];
   }
@@ -210,7 +170,10 @@ template <typename Scalar, int Nz, int Nc>
       w.row_norm[i] = std::sqrt(norm2);
     }
   }
-  for (int k = 0; valid && k < Nz * Nz; ++k) valid = abs(data.hessian[k]) <= limit && abs(data.inverse_factor[k]) <= limit;
+  // H, M and M Gᵀ are trusted offline data, as in box_qp.hpp (not scanned per solve: 2·Nz² compares
+  // would cost more than the common case's solve); corrupt entries surface as a non-finite iterate,
+  // which ends in the safe output below. M's diagonal must be positive.
+  for (int k = 0; valid && k < Nz; ++k) valid = data.inverse_hessian[static_cast<std::ptrdiff_t>(k) * Nz + k] > Scalar(0);
   const auto safe_output = [&]() {
     for (int i = 0; i < Nz; ++i) {
       const bool usable = abs(lower[i]) <= limit && abs(upper[i]) <= limit && lower[i] <= upper[i];
@@ -223,38 +186,28 @@ template <typename Scalar, int Nz, int Nc>
     return info;
   }
 
-  const detail::RowsQpConstraints<Scalar, Nz, Nc> cons{lower, upper, row_lower, row_upper, data.rows};
-  Scalar* const J = w.j;
-  Scalar* const R = w.r;
-  for (int k = 0; k < Nz * Nz; ++k) J[k] = data.inverse_factor[k];
+  const Constraints cons{lower, upper, row_lower, row_upper, data.rows, data.inverse_hessian, data.inverse_hessian_rows};
+  MatrixMap basis(w.basis), inverse_factor(w.inverse_factor), factor(w.factor);
   for (int c = 0; c < kConstraints; ++c) w.is_active[c] = 0;
   w.num_active = 0;
-  // x = −J₀ J₀ᵀ f (H⁻¹ = L⁻ᵀ L⁻¹).
-  for (int col = 0; col < Nz; ++col) {
-    Scalar s = Scalar(0);
-    const Scalar* jc = J + static_cast<std::ptrdiff_t>(col) * Nz;
-    for (int k = 0; k < Nz; ++k) s += jc[k] * linear[k];
-    w.d(col) = s;
-  }
-  for (int k = 0; k < Nz; ++k) w.x(k) = Scalar(0);
-  for (int col = 0; col < Nz; ++col) {
-    const Scalar* jc = J + static_cast<std::ptrdiff_t>(col) * Nz;
-    const Scalar dc = w.d(col);
-    for (int k = 0; k < Nz; ++k) w.x(k) -= jc[k] * dc;
-  }
+  // U_unc = −M f.
+  const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> m(data.inverse_hessian);
+  const Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>> f(linear);
+  w.x.noalias() = m * f;
+  w.x = -w.x;
 
-  const auto norm_of = [&](int c) -> Scalar { return detail::RowsQpConstraints<Scalar, Nz, Nc>::Kind(c) < 2 ? Scalar(1) : w.row_norm[detail::RowsQpConstraints<Scalar, Nz, Nc>::Index(c)]; };
+  const auto norm_of = [&](int c) -> Scalar { return Constraints::IsBox(c) ? Scalar(1) : w.row_norm[Constraints::Index(c)]; };
   const auto update_rows = [&]() {
     for (int i = 0; i < Nc; ++i) w.row_value[i] = cons.RowDot(i, w.x.data());
   };
-  // The most violated inactive constraint (distance in U), or −1.
+  // The most violated inactive constraint (as a distance in U), or −1.
   const auto most_violated = [&](Scalar& worst) -> int {
     int chosen = -1;
     worst = Scalar(0);
     for (int c = 0; c < kConstraints; ++c) {
       const Scalar b = cons.Bound(c);
       if (w.is_active[c] != 0 || b == -kInfinity) continue;
-      const Scalar violation = (b - cons.Dot(c, w.x.data(), w.row_value)) / norm_of(c);
+      const Scalar violation = (b - cons.Value(c, w.x.data(), w.row_value)) / norm_of(c);
       if (violation > worst) {
         worst = violation;
         chosen = c;
@@ -262,26 +215,60 @@ template <typename Scalar, int Nz, int Nc>
     }
     return chosen;
   };
-  // Removes active entry l: R's column l out, Givens back to triangular, the same rotations on J.
-  const auto drop = [&](int l) {
-    const int q = w.num_active;
-    for (int col = l; col + 1 < q; ++col) {
-      for (int row = 0; row < Nz; ++row) R[static_cast<std::ptrdiff_t>(col) * Nz + row] = R[static_cast<std::ptrdiff_t>(col + 1) * Nz + row];
+  // For candidate c: row = Pᵀn, direction = T row (the active multipliers' rate, negated), step =
+  // M n − P row; returns the Schur complement nᵀMn − ‖row‖² (= nᵀ step).
+  const auto prepare = [&](int c) -> Scalar {
+    const int a = w.num_active;
+    const Scalar sign = Constraints::Sign(c);
+    const Scalar* mn = cons.MColumn(c);
+    Scalar row_norm2 = Scalar(0);
+    for (int k = 0; k < a; ++k) {
+      const Scalar rk = Constraints::IsBox(c) ? sign * basis(Constraints::Index(c), k) : cons.NormalDot(c, w.basis + static_cast<std::ptrdiff_t>(k) * Nz);
+      w.row(k) = rk;
+      row_norm2 += rk * rk;
     }
-    for (int k = l; k + 1 < q; ++k) {
-      Scalar c, s, h;
-      detail::Givens(R[static_cast<std::ptrdiff_t>(k) * Nz + k], R[static_cast<std::ptrdiff_t>(k) * Nz + k + 1], c, s, h);
-      for (int col = k; col + 1 < q; ++col) {
-        Scalar* rc = R + static_cast<std::ptrdiff_t>(col) * Nz;
-        const Scalar a = rc[k], b = rc[k + 1];
-        rc[k] = c * a + s * b;
-        rc[k + 1] = -s * a + c * b;
-      }
-      R[static_cast<std::ptrdiff_t>(k) * Nz + k + 1] = Scalar(0);
-      detail::RotateColumnPair<Scalar, Nz>(J, k, k + 1, c, s);
+    for (int i = 0; i < a; ++i) {
+      Scalar sum = Scalar(0);
+      for (int k = i; k < a; ++k) sum += inverse_factor(i, k) * w.row(k);
+      w.direction(i) = sum;
     }
-    w.is_active[w.active_index[l]] = 0;
-    for (int p = l; p + 1 < q; ++p) {
+    for (int i = 0; i < Nz; ++i) w.step(i) = sign * mn[i];
+    for (int k = 0; k < a; ++k) {
+      const Scalar rk = w.row(k);
+      const Scalar* pk = w.basis + static_cast<std::ptrdiff_t>(k) * Nz;
+      for (int i = 0; i < Nz; ++i) w.step(i) -= rk * pk[i];
+    }
+    const Scalar nmn = Constraints::IsBox(c) ? mn[Constraints::Index(c)] : cons.RowDot(Constraints::Index(c), mn);
+    return nmn - row_norm2;
+  };
+  // Adds candidate c (after prepare) with the Schur complement `schur` > 0.
+  const auto append = [&](int c, Scalar schur, Scalar multiplier) {
+    const int a = w.num_active;
+    const Scalar d = std::sqrt(schur);
+    const Scalar inverse_d = Scalar(1) / d;
+    CholeskyAppendInPlace(factor, a, w.row, schur);
+    for (int i = 0; i < a; ++i) inverse_factor(i, a) = -w.direction(i) * inverse_d;
+    for (int k = 0; k < a; ++k) inverse_factor(a, k) = Scalar(0);
+    inverse_factor(a, a) = inverse_d;
+    for (int i = 0; i < Nz; ++i) basis(i, a) = w.step(i) * inverse_d;
+    w.multipliers(a) = multiplier;
+    w.active_index[a] = c;
+    w.is_active[c] = 1;
+    ++w.num_active;
+  };
+  // Removes active entry k: Givens on R, the same on the columns of P and T; T loses row k.
+  const auto drop = [&](int k) {
+    const int a = w.num_active;
+    CholeskyDeleteInPlace(factor, a, k, [&](int p, Scalar c, Scalar s) {
+      RotateColumns(basis, Nz, p, c, s);
+      RotateColumns(inverse_factor, p + 2, p, c, s);
+    });
+    for (int col = 0; col + 1 < a; ++col) {
+      for (int row = k; row + 1 < a; ++row) inverse_factor(row, col) = inverse_factor(row + 1, col);
+      for (int row = col + 1; row + 1 < a; ++row) inverse_factor(row, col) = Scalar(0);
+    }
+    w.is_active[w.active_index[k]] = 0;
+    for (int p = k; p + 1 < a; ++p) {
       w.active_index[p] = w.active_index[p + 1];
       w.multipliers(p) = w.multipliers(p + 1);
     }
@@ -300,90 +287,51 @@ template <typename Scalar, int Nz, int Nc>
     }
     if (iterations >= settings.max_iterations) break;
     Scalar pending = Scalar(0);  // the multiplier of p so far
-    Scalar slack = cons.Dot(p, w.x.data(), w.row_value) - cons.Bound(p);  // < 0
     bool added = false;
     bool infeasible = false;
     while (!added && iterations < settings.max_iterations) {
-      const int q = w.num_active;
-      cons.Project(p, J, w.d.data());
-      // z = J[:, q:] d[q:], the primal step; dual_step = R⁻¹ d[:q].
-      for (int k = 0; k < Nz; ++k) w.z(k) = Scalar(0);
-      for (int col = q; col < Nz; ++col) {
-        const Scalar* jc = J + static_cast<std::ptrdiff_t>(col) * Nz;
-        const Scalar dc = w.d(col);
-        for (int k = 0; k < Nz; ++k) w.z(k) += jc[k] * dc;
-      }
-      for (int i = q - 1; i >= 0; --i) {
-        Scalar s = w.d(i);
-        for (int k = i + 1; k < q; ++k) s -= R[static_cast<std::ptrdiff_t>(k) * Nz + i] * w.dual_step(k);
-        w.dual_step(i) = s / R[static_cast<std::ptrdiff_t>(i) * Nz + i];
-      }
-      // Partial (dual) step length: the first active multiplier to reach 0.
+      const int a = w.num_active;
+      const Scalar schur = prepare(p);
+      const Scalar violation = cons.Bound(p) - cons.Value(p, w.x.data(), w.row_value);  // > 0 while pending
+      // Below a relative 10³ε of nᵀMn, n lies in the span of the active normals: no primal step.
+      const Scalar scale = Constraints::IsBox(p) ? cons.MColumn(p)[Constraints::Index(p)] : cons.RowDot(Constraints::Index(p), cons.MColumn(p));
+      // A full working set (Nz independent normals) leaves no primal direction either: the guard
+      // keeps the factor within its Nz columns whatever the rounding.
+      const bool primal = a < Nz && schur > Scalar(1000) * eps * scale;
       Scalar t1 = kInfinity;
       int blocking = -1;
-      for (int k = 0; k < q; ++k) {
-        if (w.dual_step(k) > Scalar(0)) {
-          const Scalar t = w.multipliers(k) / w.dual_step(k);
+      for (int k = 0; k < a; ++k) {
+        if (w.direction(k) > Scalar(0)) {
+          const Scalar t = w.multipliers(k) / w.direction(k);
           if (t < t1) {
             t1 = t;
             blocking = k;
           }
         }
       }
-      // Full (primal) step length: to the constraint, if z moves towards it. nᵀz = ‖d[q:]‖² (z is
-      // J₂J₂ᵀn); below a relative 10³ε of nᵀH⁻¹n = ‖d‖², n lies in the span of the active normals.
-      Scalar nz = Scalar(0), total = Scalar(0);
-      for (int k = 0; k < Nz; ++k) {
-        const Scalar dk2 = w.d(k) * w.d(k);
-        total += dk2;
-        if (k >= q) nz += dk2;
-      }
-      const Scalar t2 = nz > Scalar(1000) * eps * total ? -slack / nz : kInfinity;
+      const Scalar t2 = primal ? (violation > Scalar(0) ? violation : Scalar(0)) / schur : kInfinity;
       if (t1 == kInfinity && t2 == kInfinity) {
         infeasible = true;
         break;
       }
       ++iterations;
-      if (t2 == kInfinity) {
-        // Dual step only: the active constraint `blocking` leaves; p is still pending.
-        for (int k = 0; k < q; ++k) w.multipliers(k) -= t1 * w.dual_step(k);
-        pending += t1;
-        drop(blocking);
-        continue;
-      }
       const Scalar t = t1 < t2 ? t1 : t2;
-      w.x += t * w.z;
-      for (int k = 0; k < q; ++k) w.multipliers(k) -= t * w.dual_step(k);
+      if (primal) w.x += t * w.step;
+      for (int k = 0; k < a; ++k) w.multipliers(k) -= t * w.direction(k);
       pending += t;
-      slack += t * nz;
       if (t2 <= t1) {
-        // Add p: rotate d[q:] onto its first entry (and J's columns alike); R gains column q.
-        for (int k = Nz - 1; k > q; --k) {
-          Scalar c, s, h;
-          detail::Givens(w.d(k - 1), w.d(k), c, s, h);
-          w.d(k - 1) = h;
-          w.d(k) = Scalar(0);
-          detail::RotateColumnPair<Scalar, Nz>(J, k - 1, k, c, s);
-        }
-        Scalar* rq = R + static_cast<std::ptrdiff_t>(q) * Nz;
-        for (int k = 0; k < Nz; ++k) rq[k] = k <= q ? w.d(k) : Scalar(0);
-        w.multipliers(q) = pending;
-        w.active_index[q] = p;
-        w.is_active[p] = 1;
-        ++w.num_active;
+        append(p, schur, pending);
         added = true;
       } else {
         drop(blocking);
       }
-      update_rows();
-      slack = cons.Dot(p, w.x.data(), w.row_value) - cons.Bound(p);
+      if (primal) update_rows();
     }
     if (infeasible) {
       status = SolveStatus::kInfeasible;
       break;
     }
-    if (!added) break;  // cap reached inside the step
-    update_rows();
+    if (!added) break;  // the cap, inside a step
   }
 
   // Output: the iterate clamped to the box (it is within it up to rounding when converged).
@@ -406,7 +354,7 @@ template <typename Scalar, int Nz, int Nc>
   for (int c = 2 * Nz; c < kConstraints; ++c) {
     const Scalar b = cons.Bound(c);
     if (b == -kInfinity) continue;
-    const Scalar v = (b - cons.Dot(c, solution, w.row_value)) / norm_of(c);
+    const Scalar v = (b - cons.Value(c, solution, w.row_value)) / norm_of(c);
     violation = v > violation ? v : violation;
   }
   Scalar largest = Scalar(0);
