@@ -180,7 +180,8 @@ void SolveDouble(benchmark::State& state, const QpInstance* qp, int mode) {
 }
 
 void SolveRowsNoRows(benchmark::State& state, const QpInstance* qp) {
-  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().offline.inverse_hessian.data(), nullptr, nullptr};
+  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().offline.inverse_hessian.data(), nullptr, nullptr,
+                                       Ctx().offline.min_eigenvalue};
   const RowsQpSettings<double> settings;
   auto workspace = std::make_unique<RowsQpWorkspace<double, 60, 0>>();
   Vector u;
@@ -192,6 +193,7 @@ void SolveRowsNoRows(benchmark::State& state, const QpInstance* qp) {
     benchmark::ClobberMemory();
   }
   state.counters["newton"] = info.iterations;
+  state.counters["bound"] = info.optimality;
   state.counters["err"] = (u - qp->solution).cwiseAbs().maxCoeff();
   state.counters["converged"] = info.status == SolveStatus::kConverged ? 1 : 0;
 }

@@ -13,6 +13,7 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "../../bench/qp_instances.hpp"
 #include "holdfast/runtime/box_qp.hpp"
@@ -223,7 +224,8 @@ void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
     ub[static_cast<size_t>(i)] = static_cast<Scalar>(qp.upper(i));
   }
   auto workspace = std::make_unique<RowsQpWorkspace<Scalar, 60, kRows>>();
-  const RowsQpData<Scalar, 60, kRows> data{h.data(), mv.data(), g.data(), mg.data()};
+  const double mu = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(qp.hessian, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  const RowsQpData<Scalar, 60, kRows> data{h.data(), mv.data(), g.data(), mg.data(), static_cast<Scalar>(0.99 * mu)};
   const RowsQpSettings<Scalar> settings;
   const long before = g_allocations.load();
   const RowsQpInfo info = SolveRowsQp<Scalar, 60, kRows>(data, f.data(), lb.data(), ub.data(), row_lower.data(), row_upper.data(),

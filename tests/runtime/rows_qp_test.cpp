@@ -12,6 +12,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "../../bench/qp_instances.hpp"
 #include "../support/reference_rows_qp.hpp"
@@ -27,12 +28,14 @@ struct RowsInstance {
   Eigen::MatrixXd hessian, inverse_hessian, inverse_hessian_rows;  // H, M = H⁻¹, M Gᵀ (column-major)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows;  // G
   Eigen::VectorXd linear, lower, upper, row_lower, row_upper;
+  double min_eigenvalue = 0;
 
   void Factor() {
     const Eigen::LLT<Eigen::MatrixXd> llt(hessian);
     REQUIRE(llt.info() == Eigen::Success);
     inverse_hessian = llt.solve(Eigen::MatrixXd::Identity(hessian.rows(), hessian.cols()));
     inverse_hessian = (0.5 * (inverse_hessian + inverse_hessian.transpose())).eval();
+    min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hessian, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() * (1 - 1e-9);
   }
   /// M Gᵀ, once the rows are set.
   void RowMaps() { inverse_hessian_rows = inverse_hessian * rows.transpose(); }
@@ -73,7 +76,7 @@ RowsQpInfo Solve(const RowsInstance& p, Eigen::VectorXd& u, const RowsQpSettings
   RowsInstance q = p;
   if (Nc > 0) q.RowMaps();
   const RowsQpData<double, Nz, Nc> data{q.hessian.data(), q.inverse_hessian.data(), Nc > 0 ? q.rows.data() : nullptr,
-                                        Nc > 0 ? q.inverse_hessian_rows.data() : nullptr};
+                                        Nc > 0 ? q.inverse_hessian_rows.data() : nullptr, q.min_eigenvalue};
   u.resize(Nz);
   return SolveRowsQp<double, Nz, Nc>(data, q.linear.data(), q.lower.data(), q.upper.data(), q.row_lower.data(),
                                      q.row_upper.data(), settings, *w, u.data());
@@ -166,6 +169,7 @@ TEST_CASE("SolveRowsQp: a constructed optimum with box and row constraints activ
     CHECK(info.active == 5);
     CHECK((u - x).cwiseAbs().maxCoeff() <= 1e-9);
     CHECK(info.violation <= 1e-9);
+    CHECK((u - x).norm() <= info.optimality + 1e-12);  // the bound holds
   }
 }
 
@@ -181,6 +185,8 @@ TEST_CASE("SolveRowsQp: 300 random instances agree with the interior-point refer
     const test::InteriorPointResult reference = p.Reference();
     CHECK(info.status == SolveStatus::kConverged);
     CHECK((u - reference.x).cwiseAbs().maxCoeff() <= 1e-7);
+    CHECK((u - reference.x).norm() <= info.optimality + 1e-8);  // the bound holds (the reference's own error ≤ 1e-8)
+    CHECK(info.optimality < 1e-3);
     CHECK((u.array() >= p.lower.array()).all());
     CHECK((u.array() <= p.upper.array()).all());
     const Eigen::VectorXd gu = p.rows * u;
@@ -292,6 +298,78 @@ TEST_CASE("SolveRowsQp: more constraints through the optimum than variables (a d
   CHECK(info.status == SolveStatus::kConverged);
   CHECK(info.active <= 2);
   CHECK(u.cwiseAbs().maxCoeff() <= 1e-12);
+}
+
+TEST_CASE("SolveRowsQp: nearly parallel independent rows, and fixed variables at large magnitudes (a second reading's cases)") {
+  SUBCASE("x0 >= 1 and x0 + d x1 <= 1 - 5d: the optimum (1, -5) for d down to 1e-8, double and float") {
+    for (const double d : {1e-2, 1e-4, 1e-6, 1e-7, 1e-8}) {
+      CAPTURE(d);
+      RowsInstance p;
+      p.hessian = Eigen::MatrixXd::Identity(2, 2);
+      p.Factor();
+      p.linear = Eigen::VectorXd::Zero(2);
+      p.lower = Eigen::VectorXd::Constant(2, -10.0);
+      p.upper = Eigen::VectorXd::Constant(2, 10.0);
+      p.rows.resize(2, 2);
+      p.rows << 1, 0, 1, d;
+      p.row_lower.resize(2);
+      p.row_upper.resize(2);
+      p.row_lower << 1.0, -kInf;
+      p.row_upper << kInf, 1.0 - 5.0 * d;
+      Eigen::VectorXd u;
+      const RowsQpInfo info = Solve<2, 2>(p, u);
+      CHECK(info.status == SolveStatus::kConverged);
+      CHECK(std::abs(u(0) - 1.0) <= 1e-9);
+      CHECK(std::abs(u(1) + 5.0) <= 1e-9 / d);
+      if (d >= 1e-4) {  // float: the same instance, to float accuracy
+        RowsInstance q = p;
+        q.RowMaps();
+        const Eigen::MatrixXf h = q.hessian.cast<float>(), m = q.inverse_hessian.cast<float>(), mg = q.inverse_hessian_rows.cast<float>();
+        const Eigen::Matrix<float, 2, 2, Eigen::RowMajor> g = q.rows.cast<float>();
+        const Eigen::Vector2f f = q.linear.cast<float>(), lb = q.lower.cast<float>(), ub = q.upper.cast<float>();
+        const Eigen::Vector2f rl = q.row_lower.cast<float>(), ru = q.row_upper.cast<float>();
+        auto w = std::make_unique<RowsQpWorkspace<float, 2, 2>>();
+        Eigen::Vector2f uf;
+        const RowsQpInfo fi = SolveRowsQp<float, 2, 2>({h.data(), m.data(), g.data(), mg.data(), 0.999f}, f.data(), lb.data(), ub.data(),
+                                                      rl.data(), ru.data(), RowsQpSettings<float>{}, *w, uf.data());
+        CHECK(fi.status == SolveStatus::kConverged);
+        CHECK(std::abs(uf(1) + 5.0f) <= 1e-3f / static_cast<float>(d));
+      }
+    }
+  }
+  SUBCASE("box-only QPs with 30 % of the variables fixed (lb = ub), |U| up to 1e6: never infeasible") {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    int fixed_total = 0;
+    for (const double magnitude : {1e2, 1e5, 1e6}) {
+      for (int trial = 0; trial < 200; ++trial) {
+        CAPTURE(magnitude);
+        CAPTURE(trial);
+        RowsInstance p;
+        p.hessian = RandomSpd(rng, 8, 100.0);
+        p.Factor();
+        p.lower = Eigen::VectorXd::Constant(8, -magnitude);
+        p.upper = Eigen::VectorXd::Constant(8, magnitude);
+        for (int i = 0; i < 8; ++i) {
+          if (unit(rng) < -0.4) {  // fixed at a value inside
+            p.lower(i) = p.upper(i) = 0.5 * magnitude * unit(rng);
+            ++fixed_total;
+          }
+        }
+        p.linear.resize(8);
+        for (int i = 0; i < 8; ++i) p.linear(i) = 300.0 * magnitude * unit(rng);
+        p.row_lower.resize(0);
+        p.row_upper.resize(0);
+        Eigen::VectorXd u;
+        const RowsQpInfo info = Solve<8, 0>(p, u);
+        CHECK(info.status == SolveStatus::kConverged);
+        for (int i = 0; i < 8; ++i) {
+          if (p.lower(i) == p.upper(i)) CHECK(u(i) == p.lower(i));
+        }
+      }
+    }
+    CHECK(fixed_total > 300);
+  }
 }
 
 TEST_CASE("SolveRowsQp: infeasible rows, the iteration cap and invalid input give a finite output within the box") {

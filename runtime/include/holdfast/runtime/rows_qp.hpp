@@ -12,8 +12,8 @@
 /// Method: the dual active-set method of Goldfarb & Idnani (1983) in the metric of M = H⁻¹, the
 /// form of the box solver's Phase 2 (detail/box_qp_active_set.hpp, docs/solver.md §4) extended to
 /// rows. Every constraint is written nᵀU ≥ b (a lower box bound n = e_i, an upper one n = −e_i,
-/// b = −ub_i; a row n = ±g_i). Every iterate is the exact optimum on its working set A with
-/// multipliers u ≥ 0: U = U_unc + M N_A u, U_unc = −M f. With S = N_Aᵀ M N_A = RᵀR the solver keeps
+/// b = −ub_i; a row n = ±g_i). Every iterate is the exact optimum on its working set A (plus,
+/// during its partial steps, the candidate with its multiplier so far) with multipliers u ≥ 0: U = U_unc + M N_A u, U_unc = −M f. With S = N_Aᵀ M N_A = RᵀR the solver keeps
 /// R, T = R⁻¹ and P = M N_A R⁻¹. For a candidate n: r = Pᵀn (a row of P for a box bound), the
 /// active multipliers' rate z = T r, the primal step s = M n − P r (M n a column of M, or of the
 /// offline M Gᵀ for a row) and the Schur complement nᵀMn − ‖r‖², by which nᵀU rises per unit of
@@ -22,8 +22,9 @@
 /// The dual objective rises, so no working set repeats (in exact arithmetic). Per iteration
 /// ≈ a²/2 + 2a·Nz multiply-adds for the step and Nc·Nz to evaluate the rows; O(a·Nz) per drop.
 ///
-/// Statuses: kConverged when no constraint is violated by more than settings.tolerance (in the
-/// constraint's own units divided by ‖n‖, i.e. as a distance in U); kInfeasible when a violated
+/// Statuses: kConverged when no constraint is violated by more than settings.feasibility_tolerance
+/// (in the constraint's own units divided by ‖n‖, i.e. as a distance in U) when the active set
+/// finishes (kSolvedInaccurate when the clamped output violates a row by more); kInfeasible when a violated
 /// constraint can be neither reached by a primal step nor by a dual one (the hard constraints have
 /// no common point with the box); kMaxIterations at the iteration cap; kInvalidInput for
 /// non-finite data or bounds, lb > ub or row_lower > row_upper. The output is finite and within
@@ -31,12 +32,17 @@
 /// of 0 onto the box). On kInfeasible or kMaxIterations the rows may be violated: a controller
 /// falls back to its box-only solve (docs/solver.md §9).
 ///
-/// What this solver does not give yet (docs/solver.md §9): the certified error bound of
-/// box_qp.hpp. RowsQpInfo reports the KKT residuals instead (the largest violation, the largest
-/// multiplier); the tests check the result against an independent interior-point solver.
+/// The certificate (RowsQpInfo::optimality): a bound on ‖U − U*_δ‖₂ from the stationarity residual
+/// and the complementarity at the returned point, U*_δ the optimum with each row relaxed by its
+/// violation at U (at most RowsQpInfo::violation, ≈ 1e-15 relative in practice); computed in Scalar, an estimate that
+/// leaves the rounding of the residual out, not yet the rigorous bound of box_qp.hpp. It is
+/// reported, not yet used for the status: its complementarity term is a square root (a slack of
+/// 1e-13 on an active row with a multiplier of 10⁴ gives 1e-4 where the actual error is 1e-11).
+/// The tests check that it holds and the result against an independent interior-point solver.
 ///
 /// Onboard rules: header-only, Eigen + standard library, no heap, no exceptions, no statics,
-/// every loop bounded by Nz, Nc or settings.max_iterations. H, M, G and M Gᵀ are read in place.
+/// every loop bounded by Nz, Nc or the iteration cap. H, M, G and M Gᵀ are read in place (H for the
+/// certificate and for the Schur complements of nearly dependent candidates).
 
 #include <cmath>
 #include <cstddef>
@@ -58,13 +64,16 @@ struct RowsQpData {
   const Scalar* inverse_hessian;       ///< M = H⁻¹ (Nz×Nz)
   const Scalar* rows;                  ///< G (Nc×Nz, row-major: row i contiguous); nullptr when Nc = 0
   const Scalar* inverse_hessian_rows;  ///< M Gᵀ (Nz×Nc, column i = M g_i); nullptr when Nc = 0
+  Scalar min_eigenvalue;               ///< μ ≤ λ_min(H), > 0: the certificate's modulus
 };
 
 template <typename Scalar>
 struct RowsQpSettings {
-  int max_iterations = 200;  ///< adds plus drops
-  /// Largest accepted violation of a constraint, as a distance in U (violation / ‖n‖).
-  Scalar tolerance = sizeof(Scalar) >= sizeof(double) ? Scalar(1e-9) : Scalar(1e-4);
+  /// Adds plus drops; 0 (the default): derived from the size, 5·(Nz + Nc) + 20 (a second reading
+  /// found random Nz = 60, Nc = 40 instances needing up to 348).
+  int max_iterations = 0;
+  /// Largest violation of a constraint the active set leaves, as a distance in U (violation / ‖n‖).
+  Scalar feasibility_tolerance = sizeof(Scalar) >= sizeof(double) ? Scalar(1e-9) : Scalar(1e-4);
   Scalar input_limit = Scalar(1e12);  ///< |entries| of f, bounds and rows above this: kInvalidInput
 };
 
@@ -74,6 +83,12 @@ struct RowsQpInfo {
   int active{0};           ///< active constraints at the end (box and rows)
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
+  /// Error bound ‖U − U*_δ‖₂ [input units], U*_δ the optimum with each row relaxed by its own
+  /// violation at U, at most `violation` (U*_δ = U* when U violates no row): from the stationarity residual v = HU + f − N_A u
+  /// and the complementarity Σ u_i s_i, ‖v‖/μ + sqrt(2 Σ u_i s_i / μ + ‖v‖²/μ²) (docs/solver.md §9a);
+  /// computed in Scalar, so it leaves the rounding of v out (an estimate, not the rigorous bound of
+  /// box_qp.hpp). +infinity when not computed (kInvalidInput, kInfeasible).
+  double optimality{std::numeric_limits<double>::infinity()};
 };
 
 /// Caller-owned scratch for one solve at a time. Matrices are raw column-major arrays (so no
@@ -150,7 +165,9 @@ template <typename Scalar, int Nz, int Nc>
   RowsQpInfo info;
 
   // Validation (NaN fails every comparison written this way).
-  bool valid = settings.max_iterations >= 0 && settings.tolerance > Scalar(0) && limit > Scalar(0) && data.hessian != nullptr &&
+  const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : 5 * (Nz + Nc) + 20;
+  bool valid = settings.max_iterations >= 0 && settings.feasibility_tolerance > Scalar(0) && settings.feasibility_tolerance < kInfinity &&
+               limit > Scalar(0) && data.min_eigenvalue > Scalar(0) && data.hessian != nullptr &&
                data.inverse_hessian != nullptr && (Nc == 0 || (data.rows != nullptr && data.inverse_hessian_rows != nullptr));
   for (int i = 0; valid && i < Nz; ++i) {
     valid = abs(linear[i]) <= limit && abs(lower[i]) <= limit && abs(upper[i]) <= limit && lower[i] <= upper[i];
@@ -176,7 +193,9 @@ template <typename Scalar, int Nz, int Nc>
   for (int k = 0; valid && k < Nz; ++k) valid = data.inverse_hessian[static_cast<std::ptrdiff_t>(k) * Nz + k] > Scalar(0);
   const auto safe_output = [&]() {
     for (int i = 0; i < Nz; ++i) {
-      const bool usable = abs(lower[i]) <= limit && abs(upper[i]) <= limit && lower[i] <= upper[i];
+      // Any finite ordered bounds are usable here (also beyond input_limit): the output stays in them.
+      const bool usable = abs(lower[i]) <= std::numeric_limits<Scalar>::max() && abs(upper[i]) <= std::numeric_limits<Scalar>::max() &&
+                          lower[i] <= upper[i];
       solution[i] = usable ? (Scalar(0) < lower[i] ? lower[i] : Scalar(0) > upper[i] ? upper[i] : Scalar(0)) : Scalar(0);
     }
   };
@@ -206,7 +225,11 @@ template <typename Scalar, int Nz, int Nc>
     worst = Scalar(0);
     for (int c = 0; c < kConstraints; ++c) {
       const Scalar b = cons.Bound(c);
-      if (w.is_active[c] != 0 || b == -kInfinity) continue;
+      // Skip a constraint whose other side is active: with lower ≤ upper both can only be met
+      // together, and an equality's far side shows the drift of the active one (rounding), which
+      // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
+      const int twin = c < Nz ? c + Nz : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c + Nc : c - Nc;
+      if (w.is_active[c] != 0 || w.is_active[twin] != 0 || b == -kInfinity) continue;
       const Scalar violation = (b - cons.Value(c, w.x.data(), w.row_value)) / norm_of(c);
       if (violation > worst) {
         worst = violation;
@@ -281,27 +304,42 @@ template <typename Scalar, int Nz, int Nc>
   for (;;) {
     Scalar worst;
     const int p = most_violated(worst);
-    if (p < 0 || worst <= settings.tolerance) {
+    if (p < 0 || worst <= settings.feasibility_tolerance) {
       status = SolveStatus::kConverged;
       break;
     }
-    if (iterations >= settings.max_iterations) break;
+    if (iterations >= max_iterations) break;
     Scalar pending = Scalar(0);  // the multiplier of p so far
     bool added = false;
     bool infeasible = false;
-    while (!added && iterations < settings.max_iterations) {
+    while (!added && iterations < max_iterations) {
       const int a = w.num_active;
-      const Scalar schur = prepare(p);
+      Scalar schur = prepare(p);
       const Scalar violation = cons.Bound(p) - cons.Value(p, w.x.data(), w.row_value);  // > 0 while pending
-      // Below a relative 10³ε of nᵀMn, n lies in the span of the active normals: no primal step.
+      // Dependence. schur = nᵀMn − ‖r‖² = nᵀMn·sin²θ (θ the M-angle between n and the active
+      // normals) cancels: its rounding is about ε·nᵀMn. Where it is small, recompute it as sᵀHs
+      // (one mat-vec), whose relative rounding is about ε/sinθ; n counts as in the span of the
+      // active normals (no primal step) below sinθ = 10²ε (2e-14 in double, 1e-5 in float). A near-parallel but independent row —
+      // a state bound at two neighbouring prediction steps — is then still added (found by a
+      // second reading: the cancelled form alone cut at sinθ ≈ 5e-7, and in float at 1e-2).
       const Scalar scale = Constraints::IsBox(p) ? cons.MColumn(p)[Constraints::Index(p)] : cons.RowDot(Constraints::Index(p), cons.MColumn(p));
+      if (schur < Scalar(1e-3) * scale) {
+        const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> h(data.hessian);
+        schur = Scalar(0);
+        for (int i = 0; i < Nz; ++i) schur += w.step(i) * (h.row(i).dot(w.step));
+      }
       // A full working set (Nz independent normals) leaves no primal direction either: the guard
       // keeps the factor within its Nz columns whatever the rounding.
-      const bool primal = a < Nz && schur > Scalar(1000) * eps * scale;
+      const bool primal = a < Nz && schur > Scalar(1e4) * eps * eps * scale;
+      // Multiplier rates below ε of the largest are rounding (an exactly dependent n gives ±1e-17),
+      // not a reason for a dual step that would be 10¹⁰ long.
+      Scalar largest_rate = Scalar(0);
+      for (int k = 0; k < a; ++k) largest_rate = abs(w.direction(k)) > largest_rate ? abs(w.direction(k)) : largest_rate;
+      const Scalar rate_floor = Scalar(1000) * eps * largest_rate;
       Scalar t1 = kInfinity;
       int blocking = -1;
       for (int k = 0; k < a; ++k) {
-        if (w.direction(k) > Scalar(0)) {
+        if (w.direction(k) > rate_floor) {
           const Scalar t = w.multipliers(k) / w.direction(k);
           if (t < t1) {
             t1 = t;
@@ -322,8 +360,10 @@ template <typename Scalar, int Nz, int Nc>
       if (t2 <= t1) {
         append(p, schur, pending);
         added = true;
-      } else {
+      } else if (blocking >= 0) {
         drop(blocking);
+      } else {
+        break;  // t non-finite (overflow): end; the finite check below gives the safe output
       }
       if (primal) update_rows();
     }
@@ -359,7 +399,36 @@ template <typename Scalar, int Nz, int Nc>
   }
   Scalar largest = Scalar(0);
   for (int k = 0; k < w.num_active; ++k) largest = w.multipliers(k) > largest ? w.multipliers(k) : largest;
-  info.status = status == SolveStatus::kConverged && violation > settings.tolerance ? SolveStatus::kSolvedInaccurate : status;
+  // The certificate: v = H U + f − Σ u_k n_k (into step), and Σ u_k s_k with s_k the slack of the
+  // active constraint k at U in the problem whose rows are each relaxed by their own violation at
+  // U (so s_k = max(nᵀU − b, 0); U is feasible for that problem).
+  double bound = std::numeric_limits<double>::infinity();
+  if (status != SolveStatus::kInfeasible) {
+    const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> h(data.hessian);
+    const Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>> u(solution);
+    w.step.noalias() = h * u;
+    w.step += f;
+    Scalar complementarity = Scalar(0);
+    for (int k = 0; k < w.num_active; ++k) {
+      const int c = w.active_index[k];
+      const Scalar uk = w.multipliers(k) > Scalar(0) ? w.multipliers(k) : Scalar(0);
+      const Scalar sign = Constraints::Sign(c);
+      if (Constraints::IsBox(c)) {
+        w.step(Constraints::Index(c)) -= uk * sign;
+      } else {
+        const Scalar* gi = data.rows + static_cast<std::ptrdiff_t>(Constraints::Index(c)) * Nz;
+        for (int i = 0; i < Nz; ++i) w.step(i) -= uk * sign * gi[i];
+      }
+      const Scalar slack = cons.Value(c, solution, w.row_value) - cons.Bound(c);
+      complementarity += uk * (slack > Scalar(0) ? slack : Scalar(0));
+    }
+    const double mu = static_cast<double>(data.min_eigenvalue);
+    const double residual = static_cast<double>(w.step.norm()) / mu;
+    bound = residual + std::sqrt(2.0 * static_cast<double>(complementarity) / mu + residual * residual);
+    if (!(bound < std::numeric_limits<double>::infinity())) bound = std::numeric_limits<double>::infinity();
+  }
+  info.optimality = bound;
+  info.status = status == SolveStatus::kConverged && violation > settings.feasibility_tolerance ? SolveStatus::kSolvedInaccurate : status;
   info.iterations = iterations;
   info.active = w.num_active;
   info.violation = static_cast<double>(violation);

@@ -17,7 +17,9 @@ enum class SolveStatus : std::uint8_t {
   kSolvedInaccurate,  ///< solved as far as the arithmetic can certify, but the rounding at this input
                       ///< size (of the gradient in the solver, of the data K z + k0 or f in a step)
                       ///< alone keeps the bound above the tolerance; SolveInfo::optimality includes
-                      ///< it and bounds the error; safe to apply (double only)
+                      ///< it and bounds the error; safe to apply (SolveBoxQp: double only);
+                      ///< SolveRowsQp: its clamped output violates a row by more than the
+                      ///< feasibility tolerance (rows_qp.hpp)
   kInfeasible,        ///< hard constraint rows with no point in common with the input bounds
                       ///< (rows_qp.hpp); output within the input bounds, rows possibly violated
 };
