@@ -199,6 +199,29 @@ TEST_CASE("SolveRowsQp: 300 random instances agree with the interior-point refer
   CHECK(binding_rows > 300);  // the rows decide: on average more than one binds per instance
 }
 
+TEST_CASE("SolveRowsQp: the same random instances scaled by up to 1e7 (U, bounds and f): converged, same relative accuracy") {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 100; ++trial) {
+    CAPTURE(trial);
+    const RowsInstance p = RandomInstance<10, 8>(rng, 100.0);
+    Eigen::VectorXd u1;
+    REQUIRE(Solve<10, 8>(p, u1).status == SolveStatus::kConverged);
+    for (const double scale : {1e3, 1e5, 1e7}) {
+      CAPTURE(scale);
+      RowsInstance q = p;
+      q.linear *= scale;
+      q.lower *= scale;
+      q.upper *= scale;
+      q.row_lower *= scale;
+      q.row_upper *= scale;
+      Eigen::VectorXd u;
+      const RowsQpInfo info = Solve<10, 8>(q, u);
+      CHECK(info.status == SolveStatus::kConverged);
+      CHECK((u / scale - u1).cwiseAbs().maxCoeff() <= 1e-9);
+    }
+  }
+}
+
 TEST_CASE("SolveRowsQp with no rows: the thesis instances' exact solutions to 1e-6 N") {
   const std::vector<qp_data::QpInstance> all = qp_data::LoadAllQpInstances(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp");
   REQUIRE(all.size() == 50);
@@ -336,6 +359,24 @@ TEST_CASE("SolveRowsQp: nearly parallel independent rows, and fixed variables at
         CHECK(std::abs(uf(1) + 5.0f) <= 1e-3f / static_cast<float>(d));
       }
     }
+  }
+  SUBCASE("float: two fixed variables and an equality row through the same vertex (not infeasible)") {
+    // x0 fixed at -1, x1 in [-1, 1], -2 x0 + x1 = 1: the only point is (-1, -1).
+    const float h[4] = {151.47306823730469f, 357.32400512695312f, 357.32400512695312f, 849.52691650390625f};
+    Eigen::Matrix2d hd;
+    hd << h[0], h[2], h[1], h[3];
+    const Eigen::Matrix2d md = hd.inverse();
+    const float m[4] = {static_cast<float>(md(0, 0)), static_cast<float>(md(1, 0)), static_cast<float>(md(0, 1)), static_cast<float>(md(1, 1))};
+    const float g[2] = {-2.0f, 1.0f};
+    const float mg[2] = {m[0] * g[0] + m[2] * g[1], m[1] * g[0] + m[3] * g[1]};
+    const float f[2] = {2.0f, 1.0f}, lb[2] = {-1.0f, -1.0f}, ub[2] = {-1.0f, 1.0f}, rl[1] = {1.0f}, ru[1] = {1.0f};
+    const double mu = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hd, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+    auto w = std::make_unique<RowsQpWorkspace<float, 2, 1>>();
+    float u[2];
+    const RowsQpInfo info = SolveRowsQp<float, 2, 1>({h, m, g, mg, static_cast<float>(0.99 * mu)}, f, lb, ub, rl, ru, RowsQpSettings<float>{}, *w, u);
+    CHECK(info.status == SolveStatus::kConverged);
+    CHECK(u[0] == -1.0f);
+    CHECK(std::abs(u[1] + 1.0f) <= 1e-5f);
   }
   SUBCASE("box-only QPs with 30 % of the variables fixed (lb = ub), |U| up to 1e6: never infeasible") {
     std::mt19937 rng(17);

@@ -23,8 +23,7 @@
 /// ≈ a²/2 + 2a·Nz multiply-adds for the step and Nc·Nz to evaluate the rows; O(a·Nz) per drop.
 ///
 /// Statuses: kConverged when no constraint is violated by more than settings.feasibility_tolerance
-/// (in the constraint's own units divided by ‖n‖, i.e. as a distance in U) when the active set
-/// finishes (kSolvedInaccurate when the clamped output violates a row by more); kInfeasible when a violated
+/// (relative: (b − nᵀU) / (‖n‖ + |b|)) when the active set finishes (kSolvedInaccurate when the clamped output violates a row by more); kInfeasible when a violated
 /// constraint can be neither reached by a primal step nor by a dual one (the hard constraints have
 /// no common point with the box); kMaxIterations at the iteration cap; kInvalidInput for
 /// non-finite data or bounds, lb > ub or row_lower > row_upper. The output is finite and within
@@ -72,7 +71,7 @@ struct RowsQpSettings {
   /// Adds plus drops; 0 (the default): derived from the size, 5·(Nz + Nc) + 20 (a second reading
   /// found random Nz = 60, Nc = 40 instances needing up to 348).
   int max_iterations = 0;
-  /// Largest violation of a constraint the active set leaves, as a distance in U (violation / ‖n‖).
+  /// Largest violation of a constraint the active set leaves, relative: (b − nᵀU) / (‖n‖ + |b|).
   Scalar feasibility_tolerance = sizeof(Scalar) >= sizeof(double) ? Scalar(1e-9) : Scalar(1e-4);
   Scalar input_limit = Scalar(1e12);  ///< |entries| of f, bounds and rows above this: kInvalidInput
 };
@@ -230,7 +229,9 @@ template <typename Scalar, int Nz, int Nc>
       // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
       const int twin = c < Nz ? c + Nz : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c + Nc : c - Nc;
       if (w.is_active[c] != 0 || w.is_active[twin] != 0 || b == -kInfinity) continue;
-      const Scalar violation = (b - cons.Value(c, w.x.data(), w.row_value)) / norm_of(c);
+      // Relative to the bound's size: the rounding of nᵀU grows with |U| (a second reading: an
+      // absolute tolerance made accurate solves at |U| ~ 1e5 kSolvedInaccurate).
+      const Scalar violation = (b - cons.Value(c, w.x.data(), w.row_value)) / (norm_of(c) + abs(b));
       if (violation > worst) {
         worst = violation;
         chosen = c;
@@ -312,6 +313,7 @@ template <typename Scalar, int Nz, int Nc>
     Scalar pending = Scalar(0);  // the multiplier of p so far
     bool added = false;
     bool infeasible = false;
+    bool skipped = false;
     while (!added && iterations < max_iterations) {
       const int a = w.num_active;
       Scalar schur = prepare(p);
@@ -349,6 +351,17 @@ template <typename Scalar, int Nz, int Nc>
       }
       const Scalar t2 = primal ? (violation > Scalar(0) ? violation : Scalar(0)) / schur : kInfinity;
       if (t1 == kInfinity && t2 == kInfinity) {
+        // No primal and no dual step. Before any partial step and with a violation at the
+        // rounding level (10³ tolerances), the candidate is a numerically dependent constraint that
+        // holds: skip it for the rest of the solve, as the box solver does (a second reading's
+        // float case: two fixed variables and an equality row through the same vertex). Otherwise
+        // the rows have no point in common with the box.
+        const Scalar relative = violation / (norm_of(p) + abs(cons.Bound(p)));
+        if (pending == Scalar(0) && relative <= Scalar(1000) * settings.feasibility_tolerance) {
+          w.is_active[p] = 2;
+          skipped = true;
+          break;
+        }
         infeasible = true;
         break;
       }
@@ -371,6 +384,7 @@ template <typename Scalar, int Nz, int Nc>
       status = SolveStatus::kInfeasible;
       break;
     }
+    if (skipped) continue;
     if (!added) break;  // the cap, inside a step
   }
 
@@ -390,12 +404,15 @@ template <typename Scalar, int Nz, int Nc>
   }
   // Residuals at the returned point.
   for (int i = 0; i < Nc; ++i) w.row_value[i] = cons.RowDot(i, solution);
-  Scalar violation = Scalar(0);
+  Scalar violation = Scalar(0), relative_violation = Scalar(0);
   for (int c = 2 * Nz; c < kConstraints; ++c) {
     const Scalar b = cons.Bound(c);
     if (b == -kInfinity) continue;
-    const Scalar v = (b - cons.Value(c, solution, w.row_value)) / norm_of(c);
+    const Scalar gap = b - cons.Value(c, solution, w.row_value);
+    const Scalar v = gap / norm_of(c);
+    const Scalar r = gap / (norm_of(c) + abs(b));
     violation = v > violation ? v : violation;
+    relative_violation = r > relative_violation ? r : relative_violation;
   }
   Scalar largest = Scalar(0);
   for (int k = 0; k < w.num_active; ++k) largest = w.multipliers(k) > largest ? w.multipliers(k) : largest;
@@ -428,7 +445,7 @@ template <typename Scalar, int Nz, int Nc>
     if (!(bound < std::numeric_limits<double>::infinity())) bound = std::numeric_limits<double>::infinity();
   }
   info.optimality = bound;
-  info.status = status == SolveStatus::kConverged && violation > settings.feasibility_tolerance ? SolveStatus::kSolvedInaccurate : status;
+  info.status = status == SolveStatus::kConverged && relative_violation > settings.feasibility_tolerance ? SolveStatus::kSolvedInaccurate : status;
   info.iterations = iterations;
   info.active = w.num_active;
   info.violation = static_cast<double>(violation);
