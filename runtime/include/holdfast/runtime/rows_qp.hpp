@@ -83,8 +83,8 @@ struct RowsQpInfo {
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
   /// Error bound ‖U − U*_δ‖₂ [input units], U*_δ the optimum with each row relaxed by its own
-  /// violation at U, at most `violation` (U*_δ = U* when U violates no row): from the stationarity residual v = HU + f − N_A u
-  /// and the complementarity Σ u_i s_i, ‖v‖/μ + sqrt(2 Σ u_i s_i / μ + ‖v‖²/μ²) (docs/solver.md §9a);
+  /// violation at U, at most `violation` (U*_δ = U* when U violates no row): from the stationarity
+  /// residual v = HU + f − N_A u and the complementarity Σ u_i s_i, ‖v‖/μ + sqrt(2 Σ u_i s_i / μ + ‖v‖²/μ²) (docs/solver.md §9a);
   /// computed in Scalar, so it leaves the rounding of v out (an estimate, not the rigorous bound of
   /// box_qp.hpp). +infinity when not computed (kInvalidInput, kInfeasible).
   double optimality{std::numeric_limits<double>::infinity()};
@@ -123,6 +123,8 @@ struct RowsQpConstraints {
   static constexpr bool IsBox(int c) noexcept { return c < 2 * Nz; }
   static constexpr Scalar Sign(int c) noexcept { return (c < Nz || (c >= 2 * Nz && c < 2 * Nz + Nc)) ? Scalar(1) : Scalar(-1); }
   static constexpr int Index(int c) noexcept { return c < Nz ? c : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c - 2 * Nz : c - 2 * Nz - Nc; }
+  /// The other side of the same variable or row.
+  static constexpr int Twin(int c) noexcept { return c < Nz ? c + Nz : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c + Nc : c - Nc; }
   /// b of constraint c (−infinity: absent).
   Scalar Bound(int c) const noexcept {
     const int i = Index(c);
@@ -140,8 +142,10 @@ struct RowsQpConstraints {
     for (int k = 0; k < Nz; ++k) s += gi[k] * v[k];
     return s;
   }
+  /// nᵀ v without the sign: v_i or g_iᵀv.
+  Scalar UnsignedDot(int c, const Scalar* v) const noexcept { return IsBox(c) ? v[Index(c)] : RowDot(Index(c), v); }
   /// nᵀ v.
-  Scalar NormalDot(int c, const Scalar* v) const noexcept { return Sign(c) * (IsBox(c) ? v[Index(c)] : RowDot(Index(c), v)); }
+  Scalar NormalDot(int c, const Scalar* v) const noexcept { return Sign(c) * UnsignedDot(c, v); }
 };
 
 }  // namespace detail
@@ -215,6 +219,9 @@ template <typename Scalar, int Nz, int Nc>
   w.x = -w.x;
 
   const auto norm_of = [&](int c) -> Scalar { return Constraints::IsBox(c) ? Scalar(1) : w.row_norm[Constraints::Index(c)]; };
+  // A violation b − nᵀU relative to the bound's size: the rounding of nᵀU grows with |U| (a second
+  // reading: an absolute tolerance made accurate solves at |U| ~ 1e5 kSolvedInaccurate).
+  const auto relative = [&](int c, Scalar gap) -> Scalar { return gap / (norm_of(c) + abs(cons.Bound(c))); };
   const auto update_rows = [&]() {
     for (int i = 0; i < Nc; ++i) w.row_value[i] = cons.RowDot(i, w.x.data());
   };
@@ -227,11 +234,8 @@ template <typename Scalar, int Nz, int Nc>
       // Skip a constraint whose other side is active: with lower ≤ upper both can only be met
       // together, and an equality's far side shows the drift of the active one (rounding), which
       // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
-      const int twin = c < Nz ? c + Nz : c < 2 * Nz ? c - Nz : c < 2 * Nz + Nc ? c + Nc : c - Nc;
-      if (w.is_active[c] != 0 || w.is_active[twin] != 0 || b == -kInfinity) continue;
-      // Relative to the bound's size: the rounding of nᵀU grows with |U| (a second reading: an
-      // absolute tolerance made accurate solves at |U| ~ 1e5 kSolvedInaccurate).
-      const Scalar violation = (b - cons.Value(c, w.x.data(), w.row_value)) / (norm_of(c) + abs(b));
+      if (w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0 || b == -kInfinity) continue;
+      const Scalar violation = relative(c, b - cons.Value(c, w.x.data(), w.row_value));
       if (violation > worst) {
         worst = violation;
         chosen = c;
@@ -240,14 +244,14 @@ template <typename Scalar, int Nz, int Nc>
     return chosen;
   };
   // For candidate c: row = Pᵀn, direction = T row (the active multipliers' rate, negated), step =
-  // M n − P row; returns the Schur complement nᵀMn − ‖row‖² (= nᵀ step).
-  const auto prepare = [&](int c) -> Scalar {
+  // M n − P row; returns the Schur complement nᵀMn − ‖row‖² (= nᵀ step) and nᵀMn in `nmn`.
+  const auto prepare = [&](int c, Scalar& nmn) -> Scalar {
     const int a = w.num_active;
     const Scalar sign = Constraints::Sign(c);
     const Scalar* mn = cons.MColumn(c);
     Scalar row_norm2 = Scalar(0);
     for (int k = 0; k < a; ++k) {
-      const Scalar rk = Constraints::IsBox(c) ? sign * basis(Constraints::Index(c), k) : cons.NormalDot(c, w.basis + static_cast<std::ptrdiff_t>(k) * Nz);
+      const Scalar rk = cons.NormalDot(c, w.basis + static_cast<std::ptrdiff_t>(k) * Nz);
       w.row(k) = rk;
       row_norm2 += rk * rk;
     }
@@ -262,7 +266,7 @@ template <typename Scalar, int Nz, int Nc>
       const Scalar* pk = w.basis + static_cast<std::ptrdiff_t>(k) * Nz;
       for (int i = 0; i < Nz; ++i) w.step(i) -= rk * pk[i];
     }
-    const Scalar nmn = Constraints::IsBox(c) ? mn[Constraints::Index(c)] : cons.RowDot(Constraints::Index(c), mn);
+    nmn = cons.UnsignedDot(c, mn);  // n = ±e_i or ±g_i: the signs cancel
     return nmn - row_norm2;
   };
   // Adds candidate c (after prepare) with the Schur complement `schur` > 0.
@@ -316,15 +320,16 @@ template <typename Scalar, int Nz, int Nc>
     bool skipped = false;
     while (!added && iterations < max_iterations) {
       const int a = w.num_active;
-      Scalar schur = prepare(p);
+      Scalar scale;  // nᵀMn
+      Scalar schur = prepare(p, scale);
       const Scalar violation = cons.Bound(p) - cons.Value(p, w.x.data(), w.row_value);  // > 0 while pending
       // Dependence. schur = nᵀMn − ‖r‖² = nᵀMn·sin²θ (θ the M-angle between n and the active
       // normals) cancels: its rounding is about ε·nᵀMn. Where it is small, recompute it as sᵀHs
       // (one mat-vec), whose relative rounding is about ε/sinθ; n counts as in the span of the
-      // active normals (no primal step) below sinθ = 10²ε (2e-14 in double, 1e-5 in float). A near-parallel but independent row —
-      // a state bound at two neighbouring prediction steps — is then still added (found by a
+      // active normals (no primal step) below sinθ = 10²ε (2e-14 in double, 1e-5 in float). A
+      // near-parallel but independent row — a state bound at two neighbouring prediction steps — is
+      // then still added (found by a
       // second reading: the cancelled form alone cut at sinθ ≈ 5e-7, and in float at 1e-2).
-      const Scalar scale = Constraints::IsBox(p) ? cons.MColumn(p)[Constraints::Index(p)] : cons.RowDot(Constraints::Index(p), cons.MColumn(p));
       if (schur < Scalar(1e-3) * scale) {
         const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> h(data.hessian);
         schur = Scalar(0);
@@ -356,8 +361,7 @@ template <typename Scalar, int Nz, int Nc>
         // holds: skip it for the rest of the solve, as the box solver does (a second reading's
         // float case: two fixed variables and an equality row through the same vertex). Otherwise
         // the rows have no point in common with the box.
-        const Scalar relative = violation / (norm_of(p) + abs(cons.Bound(p)));
-        if (pending == Scalar(0) && relative <= Scalar(1000) * settings.feasibility_tolerance) {
+        if (pending == Scalar(0) && relative(p, violation) <= Scalar(1000) * settings.feasibility_tolerance) {
           w.is_active[p] = 2;
           skipped = true;
           break;
@@ -410,7 +414,7 @@ template <typename Scalar, int Nz, int Nc>
     if (b == -kInfinity) continue;
     const Scalar gap = b - cons.Value(c, solution, w.row_value);
     const Scalar v = gap / norm_of(c);
-    const Scalar r = gap / (norm_of(c) + abs(b));
+    const Scalar r = relative(c, gap);
     violation = v > violation ? v : violation;
     relative_violation = r > relative_violation ? r : relative_violation;
   }
