@@ -225,19 +225,23 @@ template <typename Scalar, int Nz, int Nc>
   const auto update_rows = [&]() {
     for (int i = 0; i < Nc; ++i) w.row_value[i] = cons.RowDot(i, w.x.data());
   };
-  // The most violated inactive constraint (as a distance in U), or −1.
-  const auto most_violated = [&](Scalar& worst) -> int {
+  // The most violated inactive constraint, or −1 when none is violated by more than the tolerance.
+  // Violated means relatively (relative()); the most violated is the farthest as a distance in U,
+  // (b − nᵀU)/‖n‖ — choosing by the relative measure instead took 37 instead of 27 iterations on
+  // the stress instances (measured).
+  const auto most_violated = [&]() -> int {
     int chosen = -1;
-    worst = Scalar(0);
+    Scalar worst = Scalar(0);
     for (int c = 0; c < kConstraints; ++c) {
       const Scalar b = cons.Bound(c);
       // Skip a constraint whose other side is active: with lower ≤ upper both can only be met
       // together, and an equality's far side shows the drift of the active one (rounding), which
       // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
       if (w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0 || b == -kInfinity) continue;
-      const Scalar violation = relative(c, b - cons.Value(c, w.x.data(), w.row_value));
-      if (violation > worst) {
-        worst = violation;
+      const Scalar gap = b - cons.Value(c, w.x.data(), w.row_value);
+      const Scalar distance = gap / norm_of(c);
+      if (distance > worst && relative(c, gap) > settings.feasibility_tolerance) {
+        worst = distance;
         chosen = c;
       }
     }
@@ -307,9 +311,8 @@ template <typename Scalar, int Nz, int Nc>
   SolveStatus status = SolveStatus::kMaxIterations;
   int iterations = 0;
   for (;;) {
-    Scalar worst;
-    const int p = most_violated(worst);
-    if (p < 0 || worst <= settings.feasibility_tolerance) {
+    const int p = most_violated();
+    if (p < 0) {
       status = SolveStatus::kConverged;
       break;
     }
