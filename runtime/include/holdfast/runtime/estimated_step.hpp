@@ -28,16 +28,16 @@
 
 namespace holdfast::runtime {
 
-template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int MaxDelay, int MaxReadings>
-[[nodiscard]] StepInfo EstimatedStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& problem,
+template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int MaxDelay, int MaxReadings>
+[[nodiscard]] StepInfo EstimatedStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& problem,
                                      const EstimatorModel<Scalar, Nx + Nd, Nu, Np>& model, const Reading<Scalar>* readings, int count,
-                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
-                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
+                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
+                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
                                      EstimatorWorkspace<Scalar, Nx + Nd, Nu, Np, MaxDelay, MaxReadings>& estimator,
-                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& workspace,
-                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust,
+                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& workspace,
+                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust,
                                      EstimatorInfo* estimator_info = nullptr) noexcept {
-  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>;
   EstimatorInfo update = EstimatorUpdate(model, readings, count, estimator);
   const Eigen::Map<const typename Problem::StateVector> x_p(problem.operating_state);
   const Eigen::Map<const typename Problem::InputVector> trim(problem.trim_input);

@@ -51,10 +51,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <new>
 
 #include <Eigen/Core>
 
 #include "holdfast/runtime/box_qp.hpp"
+#include "holdfast/runtime/rows_qp.hpp"
 #include "holdfast/runtime/status.hpp"
 
 namespace holdfast::runtime {
@@ -65,6 +67,13 @@ enum class StepPath : std::uint8_t {
   kUnconstrained,  ///< Ũ = K z + k0 inside the box by more than its error bound: no QP solve
   kMinimiser,      ///< SolveBoxQpFromMinimiser on the QP defined by Ũ (f never formed)
   kLinearTerm,     ///< f formed, SolveBoxQp
+  kRows,           ///< constrained controller (rows): f formed, SolveRowsQp on the box and the rows
+  /// constrained controller: SolveRowsQp ended infeasible, at its cap or on invalid data (the
+  /// status says which); the thrust is the box-only solve's (the rows dropped for this sample)
+  kRowsFallback,
+  /// constrained controller: the hard rows have no common point with the box; the thrust is the
+  /// plan of least violation (every hard row relaxed at a high price; status kInfeasible)
+  kRowsRelaxed,
 };
 
 [[nodiscard]] constexpr const char* ToString(StepPath path) noexcept {
@@ -73,6 +82,9 @@ enum class StepPath : std::uint8_t {
     case StepPath::kUnconstrained: return "unconstrained";
     case StepPath::kMinimiser: return "minimiser";
     case StepPath::kLinearTerm: return "linear_term";
+    case StepPath::kRows: return "rows";
+    case StepPath::kRowsFallback: return "rows_fallback";
+    case StepPath::kRowsRelaxed: return "rows_relaxed";
   }
   return "unknown";
 }
@@ -80,6 +92,9 @@ enum class StepPath : std::uint8_t {
 /// Result of one controller step: the solver's counters and certified accuracy, and the path.
 struct StepInfo : SolveInfo {
   StepPath path{StepPath::kInvalidInput};
+  /// Constrained controllers: the largest slack of a soft row in the plan [row units]; 0 when
+  /// every soft row holds (or there are none).
+  double largest_slack{0.0};
 };
 
 /// Largest accepted magnitude of any state, reference or preview entry (model units). Beyond
@@ -88,20 +103,72 @@ inline constexpr double kSignalLimit = 1e6;
 
 /// sizeof of MpcProblem<…>::Workspace for these sizes and sizeof(Scalar) (4 or 8), on every
 /// target and with any Eigen flags; the generator emits it and every generated header asserts it.
-constexpr std::size_t MpcWorkspaceBytes(int nx, int nu, int np, int n, int nd, std::size_t scalar_bytes) noexcept {
+/// nc, ns: the constraint rows and slacks of a constrained controller (0 for box-only ones).
+constexpr std::size_t MpcWorkspaceBytes(int nx, int nu, int np, int n, int nd, std::size_t scalar_bytes, int nc = 0,
+                                        int ns = 0) noexcept {
   const auto padded = [](std::size_t bytes) { return (bytes < 1 ? 64 : (bytes + 63) / 64 * 64); };
   const auto s = scalar_bytes;
   const auto nz = static_cast<std::size_t>(nu) * static_cast<std::size_t>(n);
   const auto nq = 2 * static_cast<std::size_t>(nx) + static_cast<std::size_t>(np) * static_cast<std::size_t>(n) +
                   static_cast<std::size_t>(nd);
-  return BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 4 * padded(static_cast<std::size_t>(nu) * s) +
+  std::size_t rows = 0;
+  if (nc > 0) {
+    // The soft solver's scratch overlays the hard one's (RowStorage): the larger of the two.
+    rows = (ns > 0 ? RowsQpWorkspaceBytes(nu * n + ns, nc, s) + 4 * padded((nz + static_cast<std::size_t>(ns)) * s)
+                   : RowsQpWorkspaceBytes(nu * n, nc, s)) +
+           2 * padded(static_cast<std::size_t>(nc) * s);
+  }
+  return rows + BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 4 * padded(static_cast<std::size_t>(nu) * s) +
          padded(static_cast<std::size_t>(nx) * s) + padded(static_cast<std::size_t>(nd) * s) +
          padded(static_cast<std::size_t>(np) * s) + 64;
 }
 
+namespace detail {
+
+/// The constrained step's memory (Nc > 0): the rows solver's workspace and the augmented QP's
+/// vectors over [U; slacks]; empty for box-only controllers, so their Workspace is unchanged.
+template <typename Scalar, int Nz, int Ns, int Nc>
+struct RowStorage {
+  static constexpr int Nzs = Nz + Ns;
+  /// The two rows solves run one after the other and nothing of the first is read once the second
+  /// starts, so their scratch overlays: the step begins each one's lifetime by placement new
+  /// (default-initialising: nothing is written, no heap), and neither needs destroying (arrays of
+  /// scalars and ints, trivially destructible).
+  union Solvers {
+    Solvers() noexcept {}
+    RowsQpWorkspace<Scalar, Nz, Nc> hard;   ///< the rows QP in U (every row hard)
+    RowsQpWorkspace<Scalar, Nzs, Nc> soft;  ///< the rows QP in [U; s] (soft rows giving way)
+  } solvers;
+  alignas(64) WorkVector<Scalar, Nzs> soft_linear;    ///< [f; ρ]
+  alignas(64) WorkVector<Scalar, Nzs> soft_lower;     ///< [lb; 0]
+  alignas(64) WorkVector<Scalar, Nzs> soft_upper;     ///< [ub; slack_upper]
+  alignas(64) WorkVector<Scalar, Nzs> soft_solution;  ///< [U; s] of the last soft solve
+  alignas(64) WorkVector<Scalar, Nc> row_lower_now;   ///< row bounds of the last step, in U
+  alignas(64) WorkVector<Scalar, Nc> row_upper_now;
+};
+template <typename Scalar, int Nz, int Nc>
+struct RowStorage<Scalar, Nz, 0, Nc> {
+  struct Solvers {
+    RowsQpWorkspace<Scalar, Nz, Nc> hard;
+  } solvers;
+  alignas(64) WorkVector<Scalar, Nc> row_lower_now;
+  alignas(64) WorkVector<Scalar, Nc> row_upper_now;
+};
+template <typename Scalar, int Nz, int Ns>
+struct RowStorage<Scalar, Nz, Ns, 0> {};
+template <typename Scalar, int Nz>
+struct RowStorage<Scalar, Nz, 0, 0> {};
+
+}  // namespace detail
+
 /// The constant data of a generated controller: views over its constexpr arrays (row-major,
 /// except the unconstrained map K, which is column-major).
-template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0>
+///
+/// A constrained controller (Nc > 0, issue 17) adds Nc rows on the predicted states and the
+/// inputs, row_lower ≤ G [U; s] + o(z) ≤ row_upper, o(z) = row_offset + row_parameter_map z, and
+/// Ns ≥ 0 slacks s ≥ 0 for its soft rows, priced ρ per unit and ½ q s² in the QP (docs/spec.md,
+/// [[constraints]]; docs/solver.md §9a).
+template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0, int Nc = 0, int Ns = 0>
 struct MpcProblem {
   using Scalar = Scalar_;
   static constexpr int kNumStates = Nx;
@@ -110,6 +177,9 @@ struct MpcProblem {
   static constexpr int kHorizon = N;
   static constexpr int kNumEstimated = Nd;  ///< offset-free disturbance states (0: plain MPC)
   static constexpr int kNumDecisionVariables = Nu * N;
+  static constexpr int kNumRows = Nc;      ///< constraint rows (0: box only)
+  static constexpr int kNumSlacks = Ns;    ///< slacks of the soft rows
+  static_assert(Nc >= 0 && Ns >= 0 && Ns <= Nc, "MpcProblem: 0 <= Ns <= Nc");
   static constexpr int kNumParameters = 2 * Nx + Np * N + Nd;  ///< entries of z
   using StateVector = Eigen::Matrix<Scalar, Nx, 1>;
   using InputVector = Eigen::Matrix<Scalar, Nu, 1>;
@@ -118,7 +188,7 @@ struct MpcProblem {
 
   /// Caller-owned memory of one controller instance; its layout does not depend on Eigen's
   /// vectorisation flags (box_qp_types.hpp), sizeof = MpcWorkspaceBytes(…).
-  struct Workspace {
+  struct Workspace : detail::RowStorage<Scalar, Nu * N, Ns, Nc> {
     template <int Size>
     using Vector = WorkVector<Scalar, Size>;
     BoxQpWorkspace<Scalar, Nu * N> solver;
@@ -181,6 +251,26 @@ struct MpcProblem {
   int max_newton_iterations = 0;
   int max_gradient_iterations = 0;
   Scalar tolerance = Scalar(0);              ///< bound on ‖U − U*‖₂ [input units]
+  // Constraint rows (nullptr when Nc = 0): row_lower ≤ G U + o(z) ≤ row_upper, every row hard.
+  const Scalar* row_matrix = nullptr;          ///< G (Nc × Nu·N), row-major
+  const Scalar* row_inverse_hessian = nullptr; ///< H⁻¹ Gᵀ (Nu·N × Nc), column-major
+  const Scalar* row_parameter_map = nullptr;   ///< (Nc × kNumParameters), row-major: o(z) − row_offset
+  const Scalar* row_offset = nullptr;          ///< (Nc)
+  const Scalar* row_lower = nullptr;           ///< (Nc), −infinity: no lower bound
+  const Scalar* row_upper = nullptr;           ///< (Nc), +infinity: no upper bound
+  const Scalar* row_norm1 = nullptr;           ///< Σ_k |G_rk| over the U part (Nc): the interior test's margin
+  // Soft rows (nullptr when Ns = 0): the QP in [U; s], Nzs = Nu·N + Ns, G_s = [G, ±E] (a soft
+  // row's slack enters with + on its lower side, − on its upper side).
+  const Scalar* row_price = nullptr;           ///< ρ of each row's slack (Nc), +infinity for a hard row
+  const Scalar* slack_price = nullptr;         ///< ρ of each slack (Ns), QP units
+  const Scalar* slack_upper = nullptr;         ///< largest slack (Ns)
+  const Scalar* soft_row_matrix = nullptr;     ///< G_s (Nc × Nzs), row-major
+  const Scalar* soft_row_inverse_hessian = nullptr;  ///< M_s G_sᵀ (Nzs × Nc), column-major
+  const Scalar* soft_hessian = nullptr;        ///< H_s = blkdiag(H, q) (Nzs × Nzs)
+  const Scalar* soft_hessian_inverse = nullptr;  ///< M_s = blkdiag(H⁻¹, 1/q)
+  Scalar soft_eigenvalue_min = Scalar(0);      ///< ≤ λ_min(H_s)
+  int num_soft_slacks = 0;                     ///< slacks [0, num_soft_slacks) are soft rows'; the rest hard rows'
+  int max_row_iterations = 0;                  ///< SolveRowsQp cap for either QP (0: its default, 5(n + Nc) + 20)
 };
 
 namespace detail {
@@ -338,15 +428,15 @@ namespace detail {
 
 /// MpcStep(), with the offset-free disturbance estimate from outside when `disturbance` is
 /// given (then x_measured is the estimate and the built-in observer does not run).
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
-[[nodiscard]] StepInfo MpcStepImpl(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
-                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
-                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust,
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
+[[nodiscard]] StepInfo MpcStepImpl(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_measured,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust,
                                    const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>* disturbance) noexcept {
-  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd>;
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>;
   constexpr int Nz = Problem::kNumDecisionVariables;
   constexpr int Nq = Problem::kNumParameters;
   constexpr int kRowMajor = Eigen::RowMajor;
@@ -467,6 +557,31 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
       // Written so that NaN fails the test.
       interior = w.unconstrained(i) - error > w.lower(i) && w.unconstrained(i) + error < w.upper(i);
     }
+    if constexpr (Nc > 0) {
+      // The rows' bounds now, in U: row_lower − o(z) ≤ G [U; s] ≤ row_upper − o(z), and whether Ũ
+      // (with s = 0) is inside every row by more than its error: then Ũ is the constrained QP's
+      // solution too (an active slack bound at 0 has multiplier ρ > 0).
+      constexpr Scalar kInfinity = std::numeric_limits<Scalar>::infinity();
+      constexpr Scalar kRoundingMargin = Scalar(4 * (Nz + Nq)) * std::numeric_limits<Scalar>::epsilon();
+      using ParameterRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nq>>;
+      using DecisionRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nz>>;
+      for (int r = 0; r < Nc; ++r) {
+        const ParameterRow map_row(p.row_parameter_map + static_cast<std::ptrdiff_t>(r) * Nq);
+        const Scalar offset = p.row_offset[r] + map_row.dot(w.parameters.transpose());
+        const Scalar offset_size = std::abs(p.row_offset[r]) + map_row.cwiseAbs().dot(w.parameters.cwiseAbs().transpose());
+        w.row_lower_now(r) = p.row_lower[r] == -kInfinity ? -kInfinity : p.row_lower[r] - offset;
+        w.row_upper_now(r) = p.row_upper[r] == kInfinity ? kInfinity : p.row_upper[r] - offset;
+        if (interior) {
+          const DecisionRow g(p.row_matrix + static_cast<std::ptrdiff_t>(r) * Nz);
+          const Scalar value = g.dot(w.unconstrained.transpose());
+          const Scalar margin = p.row_norm1[r] * error * kOutward +
+                                kRoundingMargin * (g.cwiseAbs().dot(w.unconstrained.cwiseAbs().transpose()) + offset_size +
+                                                   std::abs(p.row_lower[r] == -kInfinity ? Scalar(0) : p.row_lower[r]) +
+                                                   std::abs(p.row_upper[r] == kInfinity ? Scalar(0) : p.row_upper[r]));
+          interior = value - margin > w.row_lower_now(r) && value + margin < w.row_upper_now(r);  // false for NaN
+        }
+      }
+    }
     if (interior) {
       w.solution = w.unconstrained;
       info.status = SolveStatus::kConverged;
@@ -537,6 +652,122 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     }
     detail::FinishStep(p, w, preview, thrust);
   };
+  // f = Fx δx + Fr δx_r + Fw vec(preview) + f0 (+ Fd d̂).
+  const auto form_linear = [&]() {
+    {
+      // f row by row: one pass over the three row-major maps (fixed-size dot products), instead of
+      // three general row-major gemvs (measured ≈ 2× slower on these shapes).
+      using StateRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nx>>;
+      const auto reference_deviation = w.parameters.template segment<Nx>(Nx);
+      for (int i = 0; i < Nz; ++i) {
+        Scalar value = StateRow(p.state_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(deviation.transpose());
+        value += StateRow(p.reference_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(reference_deviation.transpose());
+        if constexpr (Np > 0) {
+          using PreviewRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>;
+          value += PreviewRow(p.preview_map + static_cast<std::ptrdiff_t>(i) * Np * N)
+                       .dot(Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>(preview.data()));
+        }
+        w.linear(i) = value;
+      }
+    }
+    w.linear += DecisionMap(p.constant_term);
+    if constexpr (Nd > 0) {
+      using DisturbanceMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
+      w.linear.noalias() += DisturbanceMap(p.disturbance_map) * w.disturbance_estimate;
+    }
+  };
+  if constexpr (Nc > 0) {
+    // A constrained controller whose Ũ is not inside the box and the rows. First the QP with every
+    // row hard, in U. Its solution is the soft QP's too (with s = 0) when each soft row's
+    // multiplier is at most its price ρ (the exact penalty's condition); otherwise, or when the
+    // hard rows have no common point, the soft QP over [U; s]:
+    //   min ½UᵀHU + fᵀU + ρᵀs + ½ sᵀ q s,  [lb; 0] ≤ [U; s] ≤ [ub; slack_upper].
+    form_linear();
+    RowsQpSettings<Scalar> rows_settings;
+    rows_settings.max_iterations = p.max_row_iterations;
+    if constexpr (Ns > 0) rows_settings.row_multiplier_limit = p.row_price;  // past ρ a soft row gives way
+    RowsQpData<Scalar, Nz, Nc> rows_data{};
+    rows_data.hessian = p.hessian;
+    rows_data.inverse_hessian = p.hessian_inverse;
+    rows_data.rows = p.row_matrix;
+    rows_data.inverse_hessian_rows = p.row_inverse_hessian;
+    rows_data.min_eigenvalue = p.eigenvalue_min;
+    auto* const hard_solver = ::new (static_cast<void*>(&w.solvers.hard)) RowsQpWorkspace<Scalar, Nz, Nc>;
+    RowsQpInfo rows = SolveRowsQp<Scalar, Nz, Nc>(rows_data, w.linear.data(), w.lower.data(), w.upper.data(), w.row_lower_now.data(),
+                                                  w.row_upper_now.data(), rows_settings, *hard_solver, w.solution.data());
+    int iterations = rows.iterations;
+    bool relaxed = false;  // the least-violation plan of infeasible hard rows
+    bool done = rows.status == SolveStatus::kConverged || rows.status == SolveStatus::kSolvedInaccurate;
+    if constexpr (Ns > 0) {
+      // The QP over [U; s]: soft rows' slacks priced ρ; hard rows' slacks fixed at 0 (`relax`:
+      // free, priced high: the plan of least violation). Slacks start at 0 (decoupled_tail).
+      constexpr int Nzs = Nz + Ns;
+      bool soft_ran = false;
+      const auto soft_solve = [&](bool relax) {
+        w.soft_linear.template head<Nz>() = w.linear;
+        w.soft_lower.template head<Nz>() = w.lower;
+        w.soft_upper.template head<Nz>() = w.upper;
+        for (int k = 0; k < Ns; ++k) {
+          w.soft_linear(Nz + k) = p.slack_price[k];
+          w.soft_lower(Nz + k) = Scalar(0);
+          w.soft_upper(Nz + k) = (relax || k < p.num_soft_slacks) ? p.slack_upper[k] : Scalar(0);
+        }
+        RowsQpData<Scalar, Nzs, Nc> soft_data{};
+        soft_data.hessian = p.soft_hessian;
+        soft_data.inverse_hessian = p.soft_hessian_inverse;
+        soft_data.rows = p.soft_row_matrix;
+        soft_data.inverse_hessian_rows = p.soft_row_inverse_hessian;
+        soft_data.min_eigenvalue = p.soft_eigenvalue_min;
+        soft_data.decoupled_tail = Ns;
+        auto* const soft_solver = ::new (static_cast<void*>(&w.solvers.soft)) RowsQpWorkspace<Scalar, Nzs, Nc>;
+        rows = SolveRowsQp<Scalar, Nzs, Nc>(soft_data, w.soft_linear.data(), w.soft_lower.data(), w.soft_upper.data(),
+                                            w.row_lower_now.data(), w.row_upper_now.data(), rows_settings, *soft_solver,
+                                            w.soft_solution.data());
+        iterations += rows.iterations;
+        done = rows.status == SolveStatus::kConverged || rows.status == SolveStatus::kSolvedInaccurate;
+        soft_ran = true;
+      };
+      // The hard solve stopped because a soft row's multiplier passed its price
+      // (row_multiplier_limit), or found no common point, or capped: soft rows give way.
+      rows_settings.row_multiplier_limit = nullptr;
+      if (!done && rows.status != SolveStatus::kInvalidInput && p.num_soft_slacks > 0) soft_solve(false);
+      // The hard rows have no common point with the box (with the soft rows relaxed): the plan of
+      // least violation.
+      if (!done && rows.status == SolveStatus::kInfeasible && Ns > p.num_soft_slacks) {
+        soft_solve(true);
+        relaxed = done;
+      }
+      if (done && soft_ran) {
+        w.solution = w.soft_solution.template head<Nz>();
+        Scalar largest = Scalar(0);
+        for (int k = 0; k < p.num_soft_slacks; ++k) largest = w.soft_solution(Nz + k) > largest ? w.soft_solution(Nz + k) : largest;
+        info.largest_slack = static_cast<double>(largest);
+      }
+    }
+    if (done) {
+      info.status = relaxed ? SolveStatus::kInfeasible : rows.status;
+      info.newton_iterations = iterations;
+      info.optimality = rows.optimality;
+      info.path = relaxed ? StepPath::kRowsRelaxed : StepPath::kRows;
+      detail::FinishStep(p, w, preview, thrust);
+      return info;
+    }
+    // Infeasible hard rows, a cap or data the rows solver refuses: this sample's thrust is the
+    // box-only solve's (below, on the same f), with the rows solver's status.
+    take(linear_term_term);
+    const SolveInfo solve = SolveBoxQp<Scalar, Nz>(data, w.linear, w.lower, w.upper, warm, settings, w.solver, w.solution,
+                                                   MinimiserSeed<Scalar, Nz>());
+    if (solve.status == SolveStatus::kInvalidInput) {
+      detail::SafeThrust(p, w, thrust);
+      info.status = SolveStatus::kInvalidInput;
+      info.path = StepPath::kInvalidInput;
+      return info;
+    }
+    finish(solve, StepPath::kRowsFallback);
+    info.status = rows.status;
+    info.newton_iterations += iterations;
+    return info;
+  }
   if (use_minimiser) {
     take(minimiser_term);
     const SolveInfo solve = SolveBoxQpFromMinimiser<Scalar, Nz>(data, w.unconstrained, w.lower, w.upper, warm,
@@ -548,28 +779,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
     // Ũ beyond the solver's input limit: form f.
   }
   take(linear_term_term);
-
-  {
-    // f row by row: one pass over the three row-major maps (fixed-size dot products), instead of
-    // three general row-major gemvs (measured ≈ 2× slower on these shapes).
-    using StateRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Nx>>;
-    const auto reference_deviation = w.parameters.template segment<Nx>(Nx);
-    for (int i = 0; i < Nz; ++i) {
-      Scalar value = StateRow(p.state_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(deviation.transpose());
-      value += StateRow(p.reference_map + static_cast<std::ptrdiff_t>(i) * Nx).dot(reference_deviation.transpose());
-      if constexpr (Np > 0) {
-        using PreviewRow = Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>;
-        value += PreviewRow(p.preview_map + static_cast<std::ptrdiff_t>(i) * Np * N)
-                     .dot(Eigen::Map<const Eigen::Matrix<Scalar, 1, Np * N>>(preview.data()));
-      }
-      w.linear(i) = value;
-    }
-  }
-  w.linear += DecisionMap(p.constant_term);
-  if constexpr (Nd > 0) {
-    using DisturbanceMap = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nd, Nd == 1 ? Eigen::ColMajor : kRowMajor>>;
-    w.linear.noalias() += DisturbanceMap(p.disturbance_map) * w.disturbance_estimate;
-  }
+  form_linear();
   // Ũ is −M f up to its error: the solver starts from it instead of spending a mat-vec on −M f,
   // but only when that error is small against the tolerance (its certificates use f itself, so a
   // poor seed costs iterations, never accuracy; a seed off by more than the tolerance sends
@@ -591,13 +801,13 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
 }  // namespace detail
 
 /// One controller sample (see the file comment for the contract).
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
-[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_measured,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
+[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_measured,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust) noexcept {
   return detail::MpcStepImpl(p, x_measured, x_reference, preview, w, thrust,
                              static_cast<const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>*>(nullptr));
 }
@@ -606,14 +816,14 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
 /// disturbance states (the augmented estimator of estimated_step.hpp): the built-in observer
 /// does not run; x_estimate and the disturbance estimate are checked like x_measured
 /// (kInvalidInput beyond kSignalLimit or non-finite). Otherwise the contract of MpcStep().
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd>
-[[nodiscard]] StepInfo MpcStepWithEstimate(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd>& p,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_estimate,
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
+[[nodiscard]] StepInfo MpcStepWithEstimate(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_estimate,
                                            const Eigen::Matrix<Scalar, Nd, 1>& disturbance_estimate,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::StateVector& x_reference,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::PreviewMatrix& preview,
-                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::Workspace& w,
-                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd>::InputVector& thrust) noexcept {
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust) noexcept {
   static_assert(Nd > 0, "MpcStepWithEstimate: for offset-free controllers (Nd > 0); use MpcStep");
   return detail::MpcStepImpl(p, x_estimate, x_reference, preview, w, thrust, &disturbance_estimate);
 }

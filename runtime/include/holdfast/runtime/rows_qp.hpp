@@ -64,6 +64,11 @@ struct RowsQpData {
   const Scalar* rows;                  ///< G (Nc×Nz, row-major: row i contiguous); nullptr when Nc = 0
   const Scalar* inverse_hessian_rows;  ///< M Gᵀ (Nz×Nc, column i = M g_i); nullptr when Nc = 0
   Scalar min_eigenvalue;               ///< μ ≤ λ_min(H), > 0: the certificate's modulus
+  /// The last `decoupled_tail` variables are decoupled (H_ij = 0 for i ≠ j when either is among
+  /// them; slacks of soft rows): each starts on its lower bound with multiplier H_ii lb_i + f_i
+  /// when that is ≥ 0, instead of being added later from its unconstrained value (−f_i / H_ii,
+  /// far below 0 for a slack priced ρ: measured 100–360 iterations instead of 10–40).
+  int decoupled_tail = 0;
 };
 
 template <typename Scalar>
@@ -74,6 +79,12 @@ struct RowsQpSettings {
   /// Largest violation of a constraint the active set leaves, relative: (b − nᵀU) / (‖n‖ + |b|).
   Scalar feasibility_tolerance = sizeof(Scalar) >= sizeof(double) ? Scalar(1e-9) : Scalar(1e-4);
   Scalar input_limit = Scalar(1e12);  ///< |entries| of f, bounds and rows above this: kInvalidInput
+  /// Optional (Nc entries, +infinity: none): the solve stops as soon as an active row's multiplier
+  /// exceeds its limit (RowsQpInfo::limited, status kMaxIterations). A controller with soft rows
+  /// passes their prices ρ: past ρ the row must give way, and the QP with slacks is solved instead
+  /// (a hard solve that is infeasible otherwise runs on until the working set is full: measured 68
+  /// iterations with multipliers up to 1e24 on a pitch moment beyond the thrust capacity).
+  const Scalar* row_multiplier_limit = nullptr;
 };
 
 struct RowsQpInfo {
@@ -82,6 +93,7 @@ struct RowsQpInfo {
   int active{0};           ///< active constraints at the end (box and rows)
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
+  bool limited{false};     ///< stopped by RowsQpSettings::row_multiplier_limit
   /// Error bound ‖U − U*_δ‖₂ [input units], U*_δ the optimum with each row relaxed by its own
   /// violation at U, at most `violation` (U*_δ = U* when U violates no row): from the stationarity
   /// residual v = HU + f − N_A u and the complementarity Σ u_i s_i, ‖v‖/μ + sqrt(2 Σ u_i s_i / μ + ‖v‖²/μ²) (docs/solver.md §9a);
@@ -103,8 +115,21 @@ struct RowsQpWorkspace {
   alignas(64) Scalar row_norm[Nc > 0 ? Nc : 1];
   int active_index[Nz];
   std::uint8_t is_active[kConstraints];
-  int num_active = 0;
+  int num_active;  ///< set by every solve (no initialiser: the type stays trivial, so a controller can overlay two)
 };
+
+/// sizeof(RowsQpWorkspace<Scalar, Nz, Nc>) for sizeof(Scalar) = scalar_bytes, on every target.
+constexpr std::size_t RowsQpWorkspaceBytes(int nz, int nc, std::size_t scalar_bytes) noexcept {
+  const auto padded = [](std::size_t bytes) { return (bytes + 63) / 64 * 64; };
+  const auto n = static_cast<std::size_t>(nz);
+  const auto c = static_cast<std::size_t>(nc > 0 ? nc : 1);
+  // row_norm, the indices, the flags (then aligned to int) and the count follow row_value unpadded.
+  const std::size_t tail = c * scalar_bytes + (4 * n + 2 * n + 2 * static_cast<std::size_t>(nc) + 3) / 4 * 4 + 4;
+  return 3 * padded(n * n * scalar_bytes) + 5 * padded(n * scalar_bytes) + padded(c * scalar_bytes) + padded(tail);
+}
+static_assert(sizeof(RowsQpWorkspace<double, 60, 20>) == RowsQpWorkspaceBytes(60, 20, sizeof(double)));
+static_assert(sizeof(RowsQpWorkspace<float, 7, 3>) == RowsQpWorkspaceBytes(7, 3, sizeof(float)));
+static_assert(sizeof(RowsQpWorkspace<double, 5, 0>) == RowsQpWorkspaceBytes(5, 0, sizeof(double)));
 
 namespace detail {
 
@@ -194,6 +219,7 @@ template <typename Scalar, int Nz, int Nc>
   // would cost more than the common case's solve); corrupt entries surface as a non-finite iterate,
   // which ends in the safe output below. M's diagonal must be positive.
   for (int k = 0; valid && k < Nz; ++k) valid = data.inverse_hessian[static_cast<std::ptrdiff_t>(k) * Nz + k] > Scalar(0);
+  valid = valid && data.decoupled_tail >= 0 && data.decoupled_tail <= Nz;
   const auto safe_output = [&]() {
     for (int i = 0; i < Nz; ++i) {
       // Any finite ordered bounds are usable here (also beyond input_limit): the output stays in them.
@@ -307,9 +333,22 @@ template <typename Scalar, int Nz, int Nc>
     --w.num_active;
   };
 
-  update_rows();
   SolveStatus status = SolveStatus::kMaxIterations;
   int iterations = 0;
+  // Decoupled variables (slacks) start on their lower bound: for n = e_i decoupled from the active
+  // ones, Pᵀn = 0, the step is M_ii e_i and the Schur complement M_ii, so the optimum on the working
+  // set moves x_i from −f_i/H_ii to lb_i with multiplier H_ii lb_i + f_i.
+  for (int i = Nz - data.decoupled_tail; i < Nz; ++i) {
+    const Scalar slope = data.hessian[static_cast<std::ptrdiff_t>(i) * Nz + i] * lower[i] + linear[i];
+    if (!(slope >= Scalar(0))) continue;
+    Scalar scale;
+    const Scalar schur = prepare(i, scale);
+    w.x += slope * w.step;
+    w.x(i) = lower[i];  // exact, not −f_i/H_ii + slope·M_ii rounded
+    append(i, schur, slope);
+    ++iterations;
+  }
+  update_rows();
   for (;;) {
     const int p = most_violated();
     if (p < 0) {
@@ -377,6 +416,17 @@ template <typename Scalar, int Nz, int Nc>
       if (primal) w.x += t * w.step;
       for (int k = 0; k < a; ++k) w.multipliers(k) -= t * w.direction(k);
       pending += t;
+      if (settings.row_multiplier_limit != nullptr) {
+        bool over = !Constraints::IsBox(p) && pending > settings.row_multiplier_limit[Constraints::Index(p)];
+        for (int k = 0; k < a && !over; ++k) {
+          const int c = w.active_index[k];
+          over = !Constraints::IsBox(c) && w.multipliers(k) > settings.row_multiplier_limit[Constraints::Index(c)];
+        }
+        if (over) {
+          info.limited = true;
+          break;
+        }
+      }
       if (t2 <= t1) {
         append(p, schur, pending);
         added = true;
@@ -391,6 +441,7 @@ template <typename Scalar, int Nz, int Nc>
       status = SolveStatus::kInfeasible;
       break;
     }
+    if (info.limited) break;  // status stays kMaxIterations
     if (skipped) continue;
     if (!added) break;  // the cap, inside a step
   }
