@@ -2,6 +2,7 @@
 # NLopt, fmt and toml++ are used only in src/, never in the public headers' API.
 add_library(holdfast_generator STATIC
   src/condense.cpp
+  src/constraints.cpp
   src/discretize.cpp
   src/emit.cpp
   src/estimator_design.cpp

@@ -85,6 +85,8 @@ struct Descriptor {
   static constexpr int kNumPreviewed = holdfast::generated::koch2017_lagged::kNumPreviewed;
   static constexpr int kNumEstimated = 0;  ///< offset-free disturbance states
   static constexpr int kHorizon = holdfast::generated::koch2017_lagged::kHorizon;
+  static constexpr int kNumRows = 0;  ///< constraint rows ([[constraints]]), 0: box only
+  static constexpr int kNumSlacks = 0;  ///< slacks: one per constraint and step
   static constexpr int kNumDecisionVariables = holdfast::generated::koch2017_lagged::kNumDecisionVariables;
   static constexpr double kSampleTime = holdfast::generated::koch2017_lagged::kSampleTime;  ///< [s]
   static constexpr double kThrusterTimeConstant = 0.1;  ///< predicted thruster lag [s], 0: none

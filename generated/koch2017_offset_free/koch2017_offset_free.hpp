@@ -89,6 +89,8 @@ struct Descriptor {
   static constexpr int kNumPreviewed = holdfast::generated::koch2017_offset_free::kNumPreviewed;
   static constexpr int kNumEstimated = 6;  ///< offset-free disturbance states
   static constexpr int kHorizon = holdfast::generated::koch2017_offset_free::kHorizon;
+  static constexpr int kNumRows = 0;  ///< constraint rows ([[constraints]]), 0: box only
+  static constexpr int kNumSlacks = 0;  ///< slacks: one per constraint and step
   static constexpr int kNumDecisionVariables = holdfast::generated::koch2017_offset_free::kNumDecisionVariables;
   static constexpr double kSampleTime = holdfast::generated::koch2017_offset_free::kSampleTime;  ///< [s]
   static constexpr double kThrusterTimeConstant = 0.0;  ///< predicted thruster lag [s], 0: none

@@ -3,7 +3,9 @@
 #include "holdfast/gen/solver_constants.hpp"
 #include "holdfast/gen/unconstrained.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -21,7 +23,69 @@ class Emitter {
   explicit Emitter(const GeneratedController& g)
       : g_(g),
         is_float_(g.spec.scalar == ScalarType::kFloat),
-        c_(ComputeSolverConstants(g.qp, g.spec.scalar, g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0)) {}
+        c_(ComputeSolverConstants(g.qp, g.spec.scalar, g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0)) {
+    c_.workspace_bytes = ControllerWorkspaceBytes(g);
+  }
+
+  /// A row vector whose entries may be ±infinity (absent row bounds), printed as ±kInfinity.
+  void BoundArray(std::string& out, const std::string& name, const Eigen::VectorXd& v, const std::string& comment) const {
+    out += fmt::format("// {}\n// Shape 1 x {}.\n", comment, v.size());
+    out += fmt::format("constexpr Scalar {}[] = {{\n    ", name);
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      out += std::isinf(v(i)) ? (v(i) > 0 ? "kInfinity" : "-kInfinity") : Number(v(i));
+      out += (i + 1 < v.size()) ? ", " : ",\n";
+    }
+    out += "};\n";
+    out += fmt::format("static_assert(std::size({}) == {});\n\n", name, v.size());
+  }
+
+  /// The constraint rows' data (spec [[constraints]]), in the controller's scalar.
+  void ConstraintArrays(std::string& out) const {
+    const ConstraintRows& rows = *g_.constraints;
+    const CondensedQp& qp = c_.stored;
+    const int nz = qp.horizon * qp.num_inputs, ns = rows.num_slacks, nzs = nz + ns;
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(nzs, nzs), m = Eigen::MatrixXd::Zero(nzs, nzs);
+    h.topLeftCorner(nz, nz) = qp.hessian;
+    m.topLeftCorner(nz, nz) = qp.hessian_inverse;
+    for (int k = 0; k < ns; ++k) {
+      h(nz + k, nz + k) = rows.slack_quadratic(k);
+      m(nz + k, nz + k) = 1.0 / rows.slack_quadratic(k);
+    }
+    out += "constexpr Scalar kInfinity = std::numeric_limits<Scalar>::infinity();\n\n";
+    const Eigen::MatrixXd g = rows.matrix.leftCols(nz);
+    Array(out, "kRowMatrix", g, "Constraint rows G: row_lower <= G U + o(z) <= row_upper, every row hard (constraints.hpp).");
+    Array(out, "kRowInverseHessian", (qp.hessian_inverse * g.transpose()).transpose(),
+          "H⁻¹ Gᵀ, column-major (one row of this array per row of G).");
+    Array(out, "kRowParameterMap", rows.parameter_map, "o(z) = row_offset + this z, z = [x − x_p; x_ref − x_p; vec(preview); d̂].");
+    Array(out, "kRowOffset", rows.offset.transpose(), "row_offset: c_x'(x_p + D_k) + c_u' F_trim.");
+    BoundArray(out, "kRowLower", rows.lower, "Row lower bounds (-kInfinity: none) [row units].");
+    BoundArray(out, "kRowUpper", rows.upper, "Row upper bounds (kInfinity: none) [row units].");
+    Array(out, "kRowNorm1", g.cwiseAbs().rowwise().sum().transpose(),
+          "Σ_k |G_rk|: the interior test's margin per unit of the minimiser's error.");
+    if (ns > 0) {
+      Eigen::VectorXd row_price = Eigen::VectorXd::Constant(rows.num_rows, std::numeric_limits<double>::infinity());
+      for (int r = 0; r < rows.num_rows; ++r) {
+        for (int k = 0; k < rows.num_soft_slacks; ++k) row_price(r) = rows.matrix(r, nz + k) != 0.0 ? rows.slack_price(k) : row_price(r);
+      }
+      BoundArray(out, "kRowPrice", row_price,
+                 "ρ of each row's slack (kInfinity: hard row): past it, in the hard solve, the row gives way (the soft QP over [U; s]).");
+      Array(out, "kSlackPrice", rows.slack_price.transpose(), "ρ: the slacks' l1 price, QP units (half the spec's weight).");
+      Array(out, "kSlackUpper", rows.slack_upper.transpose(), "Largest slack [row units].");
+      Array(out, "kSoftRowMatrix", rows.matrix, "G_s = [G, ±E] over [U; s]: +1 on a soft row's lower side, −1 on its upper side.");
+      Array(out, "kSoftRowInverseHessian", (m * rows.matrix.transpose()).transpose(),
+            "M_s G_sᵀ, column-major (one row of this array per row), M_s = blkdiag(H⁻¹, 1/q).");
+      Array(out, "kSoftHessian", h, "H_s = blkdiag(H, q): the soft QP's Hessian over [U; s] (q: the slacks' quadratic price).");
+      Array(out, "kSoftHessianInverse", m, "M_s = H_s⁻¹ = blkdiag(H⁻¹, 1/q).");
+    }
+  }
+
+  /// The eigenvalue bound of the rows QP's Hessian, rounded down.
+  double RowEigenvalueMin() const {
+    double value = c_.eigenvalue_min;
+    const ConstraintRows& rows = *g_.constraints;
+    for (int k = 0; k < rows.num_slacks; ++k) value = std::min(value, rows.slack_quadratic(k) * (1.0 - 1e-9));
+    return is_float_ ? static_cast<double>(std::nextafter(static_cast<float>(value), 0.0f)) : value;
+  }
 
   std::string Number(double value) const {
     return is_float_ ? FormatFloat(static_cast<float>(value)) : FormatDouble(value);
@@ -111,6 +175,19 @@ class Emitter {
       out += "/// Disturbance channels the offset-free observer estimates (the residual the preview misses).\n";
       out += fmt::format("inline constexpr const char* kEstimatedChannels[kNumEstimated] = {{{}}};\n\n",
                          Names(g_.model.disturbances, &g_.offset_free->channels));
+    }
+    if (g_.constraints) {
+      const ConstraintRows& rows = *g_.constraints;
+      out += fmt::format("inline constexpr int kNumRows = {};    // constraint rows ([[constraints]])\n", rows.num_rows);
+      out += fmt::format("inline constexpr int kNumSlacks = {};  // one per constraint and step (the soft ones' first)\n", rows.num_slacks);
+      out += "/// Constraint rows, in the order of the QP's rows: name[k=step] (.lower/.upper: a soft row's side).\n";
+      out += "inline constexpr const char* kRowNames[kNumRows] = {";
+      for (size_t i = 0; i < rows.row_names.size(); ++i) out += fmt::format("\"{}\"{}", rows.row_names[i], i + 1 < rows.row_names.size() ? ", " : "");
+      out += "};\n";
+      for (const std::string& line : rows.report) out += "// " + line + "\n";
+      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, kNumRows, kNumSlacks>;\n",
+                         g_.offset_free ? "kNumEstimated" : "0");
+    } else if (g_.offset_free) {
       out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, kNumEstimated>;\n";
     } else {
       out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon>;\n";
@@ -248,6 +325,10 @@ class Emitter {
     out += fmt::format("  static constexpr int kNumEstimated = {};  ///< offset-free disturbance states\n",
                        g_.offset_free ? g_.offset_free->channels.size() : 0);
     out += "  static constexpr int kHorizon = " + g_.spec.cpp_namespace + "::kHorizon;\n";
+    out += fmt::format("  static constexpr int kNumRows = {};  ///< constraint rows ([[constraints]]), 0: box only\n",
+                       g_.constraints ? g_.constraints->num_rows : 0);
+    out += fmt::format("  static constexpr int kNumSlacks = {};  ///< slacks: one per constraint and step\n",
+                       g_.constraints ? g_.constraints->num_slacks : 0);
     out += "  static constexpr int kNumDecisionVariables = " + g_.spec.cpp_namespace + "::kNumDecisionVariables;\n";
     out += "  static constexpr double kSampleTime = " + g_.spec.cpp_namespace + "::kSampleTime;  ///< [s]\n";
     out += fmt::format("  static constexpr double kThrusterTimeConstant = {};  ///< predicted thruster lag [s], 0: none\n",
@@ -308,7 +389,7 @@ class Emitter {
     const auto& qp = c_.stored;  // the data as stored in the controller's scalar
     const int nz = qp.horizon * qp.num_inputs;
     std::string out = Banner();
-    out += fmt::format("#include \"{0}/{0}.hpp\"\n\n#include <iterator>\n\n", g_.spec.name);
+    out += fmt::format("#include \"{0}/{0}.hpp\"\n\n#include <iterator>\n{1}\n", g_.spec.name, g_.constraints ? "#include <limits>\n" : "");
     out += fmt::format("namespace {} {{\nnamespace {{\n\n", g_.spec.cpp_namespace);
     Array(out, "kOperatingState", g_.spec.operating_state.transpose(), "Linearisation point x_p [state units].");
     Array(out, "kTrimInput", g_.trim.input.transpose(),
@@ -377,6 +458,7 @@ class Emitter {
                          "                                       kEstimatorProcessNoise, kEstimatorInitialVariance, {}}};\n\n",
                          qp.num_previewed > 0 ? "kEstimatorPreview" : "nullptr", Number(g_.spec.estimator_gate));
     }
+    if (g_.constraints) ConstraintArrays(out);
     out += "constexpr Problem MakeProblem() {\n  Problem p{};\n";
     out += "  p.operating_state = kOperatingState;\n  p.trim_input = kTrimInput;\n";
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
@@ -407,6 +489,20 @@ class Emitter {
     out += fmt::format("  p.max_newton_iterations = {};\n", g_.spec.max_newton_iterations);
     out += fmt::format("  p.max_gradient_iterations = {};\n", g_.spec.max_gradient_iterations);
     out += fmt::format("  p.tolerance = {};  // bound on |U − U*|₂ [input units]\n", Number(g_.spec.tolerance));
+    if (g_.constraints) {
+      out += "  p.row_matrix = kRowMatrix;\n  p.row_inverse_hessian = kRowInverseHessian;\n";
+      out += "  p.row_parameter_map = kRowParameterMap;\n  p.row_offset = kRowOffset;\n";
+      out += "  p.row_lower = kRowLower;\n  p.row_upper = kRowUpper;\n  p.row_norm1 = kRowNorm1;\n";
+      if (g_.constraints->num_slacks > 0) {
+        out += "  p.row_price = kRowPrice;\n  p.slack_price = kSlackPrice;\n  p.slack_upper = kSlackUpper;\n";
+        out += fmt::format("  p.num_soft_slacks = {};  // the rest are hard rows' (least violation when infeasible)\n",
+                           g_.constraints->num_soft_slacks);
+        out += "  p.soft_row_matrix = kSoftRowMatrix;\n  p.soft_row_inverse_hessian = kSoftRowInverseHessian;\n";
+        out += "  p.soft_hessian = kSoftHessian;\n  p.soft_hessian_inverse = kSoftHessianInverse;\n";
+        out += fmt::format("  p.soft_eigenvalue_min = {};  // ≤ λ_min(H_s) (the rows solver's certificate estimate)\n",
+                           Number(RowEigenvalueMin()));
+      }
+    }
     out += "  return p;\n}\n\nconstexpr Problem kProblem = MakeProblem();\n\n}  // namespace\n\n";
     out += "const Problem& problem() noexcept { return kProblem; }\n\n";
     out += "runtime::StepInfo Step(const StateVector& x_measured, const StateVector& x_reference, const PreviewMatrix& preview,\n"

@@ -11,6 +11,7 @@
 
 #include "holdfast/gen/limits.hpp"
 #include "holdfast/gen/sha256.hpp"
+#include "holdfast/runtime/mpc_step.hpp"
 
 namespace holdfast::gen {
 namespace {
@@ -104,6 +105,12 @@ GeneratedController Generate(const ControllerSpec& spec) {
     g.estimator = DesignEstimator(g.spec, g.discrete, vehicle_states, g.model.states, g.offset_free ? &*g.offset_free : nullptr);
   }
 
+  if (!spec.constraints.empty()) {
+    const Eigen::MatrixXd lambda_d = g.offset_free ? DisturbancePrediction(g.discrete, g.offset_free->disturbance_input, spec.horizon)
+                                                   : Eigen::MatrixXd();
+    g.constraints = BuildConstraintRows(g.spec, g.qp, g.trim.input, lambda_d);
+  }
+
   // Iteration caps the spec left out, and the float accuracy check (docs/spec.md, [solver]).
   const int nz = g.qp.horizon * g.qp.num_inputs;
   const double condition = g.qp.eigenvalue_max / g.qp.eigenvalue_min;
@@ -138,6 +145,14 @@ GeneratedController Generate(const ControllerSpec& spec) {
   AppendBits(digest_input, g.continuous.disturbance);
   g.digest = Sha256Hex(digest_input);
   return g;
+}
+
+std::size_t ControllerWorkspaceBytes(const GeneratedController& g) {
+  const CondensedQp& qp = g.qp;
+  return runtime::MpcWorkspaceBytes(qp.num_states, qp.num_inputs, qp.num_previewed, qp.horizon,
+                                    g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0,
+                                    g.spec.scalar == ScalarType::kFloat ? sizeof(float) : sizeof(double),
+                                    g.constraints ? g.constraints->num_rows : 0, g.constraints ? g.constraints->num_slacks : 0);
 }
 
 int DerivedNewtonCap(int num_variables) {

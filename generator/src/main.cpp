@@ -10,7 +10,6 @@
 #include "holdfast/gen/generate.hpp"
 #include "holdfast/gen/spec.hpp"
 #include "holdfast/gen/write.hpp"
-#include "holdfast/runtime/mpc_step.hpp"
 
 namespace {
 
@@ -33,10 +32,7 @@ int Run(int argc, char** argv) {
   holdfast::gen::WriteFilesAtomically(out_folder, files);
   if (!quiet) {
     const auto& qp = controller.qp;
-    const int estimated = controller.offset_free ? static_cast<int>(controller.offset_free->channels.size()) : 0;
-    const std::size_t workspace = holdfast::runtime::MpcWorkspaceBytes(
-        qp.num_states, qp.num_inputs, qp.num_previewed, qp.horizon, estimated,
-        spec.scalar == holdfast::gen::ScalarType::kFloat ? sizeof(float) : sizeof(double));
+    const std::size_t workspace = holdfast::gen::ControllerWorkspaceBytes(controller);
     const int nz = qp.horizon * qp.num_inputs;
     fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g}, workspace {} bytes of RAM)\n",
                spec_path, out_folder, nz, controller.trim.residual, qp.eigenvalue_max / qp.eigenvalue_min, workspace);
@@ -69,6 +65,12 @@ int Run(int argc, char** argv) {
                  "vehicle state read each sample at the reference noise:{}\n",
                  qp.num_states, disturbances > 0 ? fmt::format(" and {} offset-free disturbance states", disturbances) : std::string(),
                  s.estimator_max_delay, s.estimator_max_delay * s.sample_time, pose);
+    }
+    if (controller.constraints) {
+      const auto& rows = *controller.constraints;
+      fmt::print("holdfast-generate: {} constraint rows ({} constraints), {} slacks ({} of soft rows)\n", rows.num_rows,
+                 s.constraints.size(), rows.num_slacks, rows.num_soft_slacks);
+      for (const auto& line : rows.report) fmt::print("holdfast-generate: {}\n", line);
     }
     if (spec.scalar == holdfast::gen::ScalarType::kFloat) {
       fmt::print("holdfast-generate: float rounding floor about {:.3g} input units (tolerance {:.3g}){}\n",

@@ -7,6 +7,7 @@
 #include <Eigen/QR>
 #include <fmt/format.h>
 
+#include "holdfast/gen/constraints.hpp"
 #include "holdfast/gen/riccati.hpp"
 
 namespace holdfast::gen {
@@ -85,15 +86,7 @@ OffsetFreeDesign DesignOffsetFree(const ControllerSpec& spec, const ModelAdapter
 void AddOffsetFreeTerms(const OffsetFreeDesign& design, const ControllerSpec& spec, const DiscreteModel& discrete,
                         CondensedQp& qp) {
   const int nx = qp.num_states, nu = qp.num_inputs, np = qp.num_previewed, N = qp.horizon;
-  const int nd = static_cast<int>(design.channels.size());
-  // Λ_d: block row j (x_{j+1}) = Σ_{i=0..j} A^i W_d.
-  Eigen::MatrixXd lambda_d(N * nx, nd);
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(nx, nd), term = design.disturbance_input;
-  for (int j = 0; j < N; ++j) {
-    sum += term;
-    lambda_d.middleRows(j * nx, nx) = sum;
-    term = discrete.state * term;
-  }
+  const Eigen::MatrixXd lambda_d = DisturbancePrediction(discrete, design.disturbance_input, N);
   Eigen::MatrixXd Qbar = Eigen::MatrixXd::Zero(N * nx, N * nx);
   // ΓᵀQ̄ from the stored maps: Fx = ΓᵀQ̄Φ, so rebuild Q̄ from the spec's weights instead.
   for (int j = 0; j < N; ++j) Qbar.block(j * nx, j * nx, nx, nx) = (j == N - 1) ? qp.terminal_weight : spec.state_weight;

@@ -115,6 +115,92 @@ class SpecReader {
     return static_cast<long>(*node->value<int64_t>());
   }
 
+  /// One [[constraints]] entry, validated against the model and the horizon.
+  ConstraintSpec Constraint(const toml::table& t, const std::string& table_name, const ModelAdapter& model, int horizon) const {
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    ConstraintSpec c;
+    const std::string default_name = table_name;
+    c.name = String(&t, table_name, "name", &default_name);
+    const std::string where = c.name == table_name ? table_name : fmt::format("{} (\"{}\")", table_name, c.name);
+    c.state_coefficients = Eigen::VectorXd::Zero(model.num_states);
+    c.input_coefficients = Eigen::VectorXd::Zero(model.num_inputs);
+    const auto set = [&](const std::string& signal, double coefficient, const std::string& field) {
+      for (int i = 0; i < model.num_states; ++i) {
+        if (model.states[static_cast<size_t>(i)].name == signal) { c.state_coefficients(i) = coefficient; return; }
+      }
+      for (int i = 0; i < model.num_inputs; ++i) {
+        if (model.inputs[static_cast<size_t>(i)].name == signal) { c.input_coefficients(i) = coefficient; return; }
+      }
+      Fail(path_, field, fmt::format("\"{}\" is neither a state nor an input of model {}", signal, model.name),
+           fmt::format("use a state ({}) or an input ({})", Names(model.states), Names(model.inputs)));
+    };
+    const toml::node* signal = t.get("signal");
+    const toml::node* combination = t.get("combination");
+    if ((signal == nullptr) == (combination == nullptr)) {
+      Fail(path_, fmt::format("[{}]", where), signal ? "both signal and combination given" : "neither signal nor combination given",
+           "give signal = \"z\" for one state or input, or combination = { theta = 1.0, z = -0.5 } for a linear combination");
+    }
+    if (signal) {
+      set(String(&t, table_name, "signal", nullptr), 1.0, Field(table_name, "signal"));
+    } else {
+      if (!combination->is_table() || combination->as_table()->empty()) {
+        Fail(path_, Field(table_name, "combination"), fmt::format("expected a table of coefficients, got {}", Describe(*combination)),
+             "write combination = { theta = 1.0, z = -0.5 } (signal names and their coefficients)");
+      }
+      for (const auto& [key, value] : *combination->as_table()) {
+        const std::string field = fmt::format("[{}].combination.{}", table_name, key.str());
+        set(std::string(key.str()), Number(value, field, "give the coefficient as a number"), field);
+      }
+    }
+    if (c.state_coefficients.isZero() && c.input_coefficients.isZero()) {
+      Fail(path_, fmt::format("[{}]", where), "every coefficient is zero", "give at least one nonzero coefficient");
+    }
+    const bool has_lower = t.get("lower") != nullptr, has_upper = t.get("upper") != nullptr;
+    if (!has_lower && !has_upper) {
+      Fail(path_, fmt::format("[{}]", where), "neither lower nor upper given", "give lower = …, upper = … or both (in the signal's units)");
+    }
+    c.lower = has_lower ? Number(&t, table_name, "lower", nullptr, "give the bound in the signal's units") : -kInfinity;
+    c.upper = has_upper ? Number(&t, table_name, "upper", nullptr, "give the bound in the signal's units") : kInfinity;
+    if (!(c.lower <= c.upper)) {
+      Fail(path_, fmt::format("[{}]", where), fmt::format("lower = {} is above upper = {}", c.lower, c.upper), "swap or correct the bounds");
+    }
+    // Steps: states are predicted at 1…N, inputs applied at 0…N−1.
+    const bool has_inputs = !c.input_coefficients.isZero(), has_states = !c.state_coefficients.isZero();
+    const int first_allowed = has_inputs ? 0 : 1;
+    const int last_allowed = has_inputs ? horizon - 1 : horizon;
+    c.first_step = has_states && has_inputs ? 1 : first_allowed;
+    c.last_step = last_allowed;
+    if (const toml::node* steps = t.get("steps")) {
+      const toml::array* a = steps->as_array();
+      if (a == nullptr || a->size() != 2 || !(*a)[0].is_integer() || !(*a)[1].is_integer()) {
+        Fail(path_, Field(table_name, "steps"), fmt::format("expected [first, last] (two integers), got {}", Describe(*steps)),
+             fmt::format("give the prediction steps, e.g. steps = [{}, {}]", first_allowed, last_allowed));
+      }
+      const long first = *(*a)[0].value<int64_t>(), last = *(*a)[1].value<int64_t>();
+      if (first < first_allowed || last > last_allowed || first > last) {
+        Fail(path_, Field(table_name, "steps"),
+             fmt::format("[{}, {}] is not within [{}, {}] in order ({}: states are predicted at steps 1…N = {}, inputs applied "
+                         "at 0…N−1)", first, last, first_allowed, last_allowed,
+                         has_inputs ? "the row has inputs" : "the row has states only", horizon),
+             fmt::format("use first <= last within [{}, {}]", first_allowed, last_allowed));
+      }
+      c.first_step = static_cast<int>(first);
+      c.last_step = static_cast<int>(last);
+    }
+    c.soft = Bool(&t, table_name, "soft", false, "write soft = true or soft = false");
+    for (const char* key : {"weight", "quadratic_weight", "design_violation"}) {
+      if (t.get(key) == nullptr) continue;
+      if (!c.soft) Fail(path_, Field(table_name, key), "only for soft constraints", "add soft = true or remove the key");
+      const double zero = 0.0;
+      const double value = Number(&t, table_name, key, &zero, "give a positive number");
+      if (!(value > 0.0)) Fail(path_, Field(table_name, key), fmt::format("must be positive, got {}", value),
+                               "give a positive number, or leave it out to have it derived (docs/spec.md)");
+      (std::string_view(key) == "weight" ? c.weight : std::string_view(key) == "quadratic_weight" ? c.quadratic_weight
+                                                                                                   : c.design_violation) = value;
+    }
+    return c;
+  }
+
   /// A boolean key: `fallback` when absent, else true or false (anything else is refused).
   bool Bool(const toml::table* table, const std::string& table_name, const std::string& key, bool fallback,
             const std::string& fix) const {
@@ -257,7 +343,7 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
                                             path, e.source().begin.line, e.source().begin.column, e.description()));
   }
   SpecReader r(root, path);
-  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "offset_free", "estimator", "solver"});
+  r.RejectUnknownKeys(root, "", {"controller", "model", "operating_point", "horizon", "weights", "inputs", "preview", "offset_free", "estimator", "constraints", "solver"});
 
   ControllerSpec spec;
   spec.source_path = path;
@@ -485,6 +571,22 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     }
     spec.estimator_computation_delay = r.Bool(est, "estimator", "computation_delay", false,
                                               "write computation_delay = true when the thrust computed at a sample is applied at the next one");
+  }
+
+  // [[constraints]]
+  if (const toml::node* node = root.get("constraints")) {
+    if (!node->is_array_of_tables()) {
+      Fail(path, "[[constraints]]", fmt::format("expected an array of tables, got {}", Describe(*node)),
+           "write each constraint as its own [[constraints]] section (docs/spec.md)");
+    }
+    const auto& list = *node->as_array();
+    for (size_t k = 0; k < list.size(); ++k) {
+      const toml::table& t = *list[k].as_table();
+      const std::string table_name = fmt::format("constraints[{}]", k);
+      r.RejectUnknownKeys(t, table_name, {"name", "signal", "combination", "lower", "upper", "steps", "soft", "weight",
+                                          "quadratic_weight", "design_violation"});
+      spec.constraints.push_back(r.Constraint(t, table_name, model, spec.horizon));
+    }
   }
 
   // [solver]

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "holdfast/gen/condense.hpp"
+#include "holdfast/gen/constraints.hpp"
 #include "holdfast/gen/discretize.hpp"
 #include "holdfast/gen/model_adapter.hpp"
 #include "holdfast/gen/estimator_design.hpp"
@@ -32,6 +33,7 @@ struct GeneratedController {
   CondensedQp qp;
   std::optional<OffsetFreeDesign> offset_free;  ///< when the spec has [offset_free]
   std::optional<EstimatorDesign> estimator;     ///< when the spec has [estimator]
+  std::optional<ConstraintRows> constraints;    ///< when the spec has [[constraints]]
   std::string digest;                        ///< SHA-256 of the inputs (spec bytes, model, version)
   bool newton_cap_derived = false, gradient_cap_derived = false;  ///< caps derived from the problem (spec left them out)
   double float_rounding_floor = 0.0;         ///< float: estimate of the bound the certificate cannot go below [input units]
@@ -51,6 +53,10 @@ int DerivedGradientCap(double condition_number);
 /// the half-range of one step's inputs: what rounding the gradient alone adds to the certified
 /// bound for a first move of that size (docs/solver.md §6).
 double FloatRoundingFloor(double condition_number, const Eigen::VectorXd& input_lower, const Eigen::VectorXd& input_upper);
+
+/// sizeof the generated controller's Workspace (runtime::MpcWorkspaceBytes for its sizes, rows and
+/// slacks included): the RAM one controller instance needs.
+std::size_t ControllerWorkspaceBytes(const GeneratedController& controller);
 
 /// Runs the whole pipeline. Throws std::invalid_argument / std::runtime_error with a message
 /// that names the stage, the bad value and the fix.

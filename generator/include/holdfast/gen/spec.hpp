@@ -21,6 +21,24 @@ enum class TerminalWeight {
 /// Scalar type of the emitted controller.
 enum class ScalarType { kDouble, kFloat };
 
+/// One [[constraints]] entry (docs/spec.md): lower ≤ cₓᵀ x_k + c_uᵀ u_k ≤ upper on the
+/// predicted states x_k and the absolute inputs u_k, for k = first_step … last_step.
+struct ConstraintSpec {
+  std::string name;                   ///< for messages and the emitted row names
+  Eigen::VectorXd state_coefficients; ///< cₓ (nx) [per state unit]
+  Eigen::VectorXd input_coefficients; ///< c_u (nu) [per input unit]
+  double lower = 0.0, upper = 0.0;    ///< ±infinity: that side is absent
+  int first_step = 0, last_step = 0;  ///< prediction steps (states 1…N, inputs 0…N−1)
+  bool soft = false;
+  /// Soft only: ℓ1 price per unit of violation and the quadratic one per unit², in the units of
+  /// the cost J (Σ xᵀQx + uᵀRu); 0: derived by the generator (docs/spec.md, penalty-weight rule).
+  double weight = 0.0;
+  double quadratic_weight = 0.0;
+  /// Soft only: the largest violation of the unconstrained plan the derived weight is sized to
+  /// remove entirely [row units]; 0: the row's range (upper − lower) when finite, else 1.
+  double design_violation = 0.0;
+};
+
 /// A validated controller spec. Dimensions follow the model named in `model_name`.
 struct ControllerSpec {
   std::string source_path;       ///< the spec file, as given (used in messages only)
@@ -69,6 +87,8 @@ struct ControllerSpec {
   /// The thrust computed at sample k is applied at k + 1 (one sample of computation delay): the
   /// step plans from the estimate predicted one sample ahead through the thrust being applied.
   bool estimator_computation_delay = false;
+
+  std::vector<ConstraintSpec> constraints;  ///< [[constraints]]: state and output rows (empty: box only)
 
   int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase; kDerivedCap: Generate() derives it
   int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase; kDerivedCap: derived
