@@ -20,4 +20,5 @@ set_target_properties(holdfast_validation PROPERTIES EXPORT_NAME validation)
 holdfast_add_validation_tool(holdfast-validate CONTROLLERS koch2017 koch2017_offset_free koch2017_lagged
                              koch2017_offset_free_lagged koch2017_float koch2017_estimator
                              koch2017_offset_free_estimator koch2017_estimator_delayed bluerov2_heavy bluerov2_heavy_offset_free
-                             bluerov2_heavy_estimator)
+                             bluerov2_heavy_estimator koch2017_pitch_envelope koch2017_depth_ceiling
+                             bluerov2_heavy_arm_envelope)

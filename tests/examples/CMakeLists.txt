@@ -1,7 +1,8 @@
 if(TARGET holdfast_validation)
   holdfast_add_test(holdfast_examples_tests
     SOURCES closed_loop_test.cpp arm_scenario_test.cpp campaign_test.cpp scenario_test.cpp navigation_test.cpp
-    LIBS holdfast-validate_controllers holdfast::generator)
+            constraints_test.cpp
+    LIBS holdfast-validate_controllers holdfast::generator fmt::fmt)
 endif()
 
 # docs/your-vehicle.md end to end from an installed package, in a temporary folder (its script

@@ -2,7 +2,7 @@
 holdfast_add_test(holdfast_runtime_tests
   SOURCES box_qp_test.cpp box_qp_minimiser_test.cpp box_qp_phases_test.cpp qp_instances_test.cpp invalid_input_test.cpp
           no_allocation_test.cpp dense_cholesky_test.cpp estimator_test.cpp rows_qp_test.cpp
-  LIBS holdfast::runtime)
+  LIBS holdfast::runtime fmt::fmt)
 target_compile_options(holdfast_runtime_tests PRIVATE
   "$<$<CXX_COMPILER_ID:GNU,Clang>:SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/eigen_alloca_counter.hpp>")
 

@@ -10,12 +10,16 @@
 
 #include <doctest/doctest.h>
 
+#include <filesystem>
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
 #include "../../bench/qp_instances.hpp"
 #include "../support/reference_rows_qp.hpp"
+#include "../support/rows_qp_file.hpp"
 #include "holdfast/runtime/rows_qp.hpp"
 
 namespace holdfast::runtime {
@@ -471,6 +475,69 @@ TEST_CASE("SolveRowsQp: infeasible rows, the iteration cap and invalid input giv
     q.rows.row(2).setZero();
     expect_invalid(q);
   }
+}
+
+
+/// A stored instance (tests/data/qp_rows) solved at its compile-time size, its slacks starting at
+/// their lower bound as the step's soft solve does.
+template <int Nz, int Nc>
+Eigen::VectorXd SolveStored(const test::RowsQpFile& file, RowsQpInfo& info) {
+  RowsInstance q;
+  q.hessian = file.hessian;
+  q.Factor();
+  q.rows = file.rows;
+  q.RowMaps();
+  auto w = std::make_unique<RowsQpWorkspace<double, Nz, Nc>>();
+  RowsQpData<double, Nz, Nc> data{q.hessian.data(), q.inverse_hessian.data(), q.rows.data(), q.inverse_hessian_rows.data(),
+                                  q.min_eigenvalue, file.slacks};
+  Eigen::VectorXd x(Nz);
+  info = SolveRowsQp<double, Nz, Nc>(data, file.linear.data(), file.lower.data(), file.upper.data(), file.row_lower.data(),
+                                     file.row_upper.data(), RowsQpSettings<double>{}, *w, x.data());
+  return x;
+}
+
+TEST_CASE("SolveRowsQp: every stored constrained instance (tests/data/qp_rows) to 1e-6 of the interior-point reference") {
+  // The instances are the QPs of the constrained scenarios' steps (tests/examples/constraints_test.cpp
+  // writes them), each with the interior-point reference's solution polished to rounding
+  // (tests/support/rows_qp_file.hpp). Here: the stored solution is the reference's (recomputed,
+  // to 1e-9), and SolveRowsQp's within 1e-6 of it in every entry [N; row units], the issue's bound.
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp_rows")) {
+    if (entry.path().extension() == ".txt") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 20);
+  double worst = 0.0, worst_reference = 0.0;
+  int total_active = 0;
+  for (const std::string& path : files) {
+    CAPTURE(path);
+    const test::RowsQpFile file = test::ReadRowsQpFile(path);
+    const Eigen::VectorXd reference = test::SolveRowsQpFileByInteriorPoint(file);
+    worst_reference = std::max(worst_reference, (reference - file.solution).cwiseAbs().maxCoeff());
+    RowsQpInfo info;
+    Eigen::VectorXd x;
+    const auto size = std::make_pair(file.hessian.rows(), file.rows.rows());
+    if (size == std::make_pair(Eigen::Index(60), Eigen::Index(10))) {
+      x = SolveStored<60, 10>(file, info);
+    } else if (size == std::make_pair(Eigen::Index(60), Eigen::Index(20))) {
+      x = SolveStored<60, 20>(file, info);
+    } else if (size == std::make_pair(Eigen::Index(70), Eigen::Index(20))) {
+      x = SolveStored<70, 20>(file, info);
+    } else if (size == std::make_pair(Eigen::Index(80), Eigen::Index(60))) {
+      x = SolveStored<80, 60>(file, info);
+    } else {
+      FAIL("no compiled size for n = ", size.first, ", m = ", size.second, ": add it to this test's dispatch");
+      continue;
+    }
+    CHECK(info.status == SolveStatus::kConverged);
+    const double error = (x - file.solution).cwiseAbs().maxCoeff();
+    CHECK(error <= 1e-6);
+    worst = std::max(worst, error);
+    total_active += info.active;
+  }
+  MESSAGE(files.size(), " stored instances: worst |x - x_ref| = ", worst, ", stored vs recomputed reference ", worst_reference,
+          ", mean active constraints ", static_cast<double>(total_active) / static_cast<double>(files.size()));
+  CHECK(worst_reference <= 1e-9);
 }
 
 }  // namespace
