@@ -13,7 +13,9 @@ find_package(Threads REQUIRED)
 
 add_executable(holdfast-bench bench_box_qp.cpp)
 target_link_libraries(holdfast-bench PRIVATE holdfast::runtime holdfast::warnings
-  benchmark::benchmark ${holdfast_bench_nlopt} Threads::Threads)
+  benchmark::benchmark ${holdfast_bench_nlopt} Threads::Threads fmt::fmt)
+# tests/support/rows_qp_file.hpp reads the stored constrained instances (tests/data/qp_rows).
+target_include_directories(holdfast-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(holdfast-bench PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 target_compile_definitions(holdfast-bench PRIVATE
   HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

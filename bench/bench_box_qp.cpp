@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,6 +34,7 @@
 #include "holdfast/runtime/box_qp.hpp"
 #include "holdfast/runtime/rows_qp.hpp"
 #include "qp_instances.hpp"
+#include "support/rows_qp_file.hpp"
 
 namespace {
 
@@ -45,6 +47,7 @@ struct Context {
   std::vector<QpInstance> instances;
   QpOffline offline;
   Eigen::Matrix<float, 60, 60> hessian_float, inverse_float;
+  std::vector<std::pair<std::string, holdfast::test::RowsQpFile>> rows_instances;  ///< tests/data/qp_rows
 };
 
 Context& Ctx() {
@@ -176,6 +179,35 @@ void SolveDouble(benchmark::State& state, const QpInstance* qp, int mode) {
   state.counters["gradient"] = info.gradient_iterations;
   state.counters["bound"] = info.optimality;
   state.counters["err"] = (u - qp->solution).cwiseAbs().maxCoeff();
+  state.counters["converged"] = info.status == SolveStatus::kConverged ? 1 : 0;
+  int active = 0;
+  for (int i = 0; i < 60; ++i) active += (u(i) <= qp->lower(i) || u(i) >= qp->upper(i)) ? 1 : 0;
+  state.counters["active"] = active;
+}
+
+/// SolveRowsQp on a stored constrained instance (tests/data/qp_rows) with n = 60 and Nc rows:
+/// the constrained controllers' QP in U with every row hard, from their scenario runs.
+template <int Nc>
+void SolveRowsStored(benchmark::State& state, const holdfast::test::RowsQpFile* file) {
+  static_assert(Nc > 0);
+  const holdfast::qp_data::QpOffline offline = holdfast::qp_data::ComputeOffline(file->hessian);  // M, μ of this H (not timed)
+  const Eigen::Matrix<double, Nc, 60, Eigen::RowMajor> g = file->rows;
+  const Eigen::Matrix<double, 60, Nc> mg = offline.inverse_hessian * g.transpose();
+  const RowsQpData<double, 60, Nc> data{offline.hessian.data(), offline.inverse_hessian.data(), g.data(), mg.data(),
+                                        offline.min_eigenvalue};
+  const RowsQpSettings<double> settings;
+  auto workspace = std::make_unique<RowsQpWorkspace<double, 60, Nc>>();
+  Vector u;
+  RowsQpInfo info{};
+  for (auto _ : state) {
+    info = SolveRowsQp<double, 60, Nc>(data, file->linear.data(), file->lower.data(), file->upper.data(), file->row_lower.data(),
+                                       file->row_upper.data(), settings, *workspace, u.data());
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["newton"] = info.iterations;
+  state.counters["active"] = info.active;
+  state.counters["err"] = (u - file->solution).cwiseAbs().maxCoeff();
   state.counters["converged"] = info.status == SolveStatus::kConverged ? 1 : 0;
 }
 
@@ -357,9 +389,9 @@ void PrintSummary() {
               "mode", "median us", "max us", "med mv", "max mv", "med N", "max G", "max err N",
               "conv", "max/0.2s");
   std::map<std::string, std::vector<double>> solve_median_by_set;  // "set" → cold solve times
-  for (const std::string group : {"solve", "solve_float", "rows_nc0", "nlopt"}) {
+  for (const std::string group : {"solve", "solve_float", "rows_nc0", "rows", "nlopt"}) {
     for (const std::string mode : {"cold", "warm", "shifted", "slsqp"}) {
-      for (const std::string set : {"pitch", "surge", "stress"}) {
+      for (const std::string set : {"pitch", "surge", "stress", "constrained"}) {
         std::vector<double> times, newton, gradient, errors, converged;
         for (const auto& [key, row] : rows) {
           if (row.group != group || row.mode != mode || row.set != set) continue;
@@ -399,6 +431,37 @@ void PrintSummary() {
                   (Median(ours) + linear->time_us) / unit);
     }
   }
+  {
+    // Constrained instances against the box stress instances with as many active constraints
+    // (issue 17: constrained median <= 2x the box-only median at the same active-set size).
+    std::vector<double> rows_times, rows_active, box_times, box_active;
+    for (const auto& [key, row] : rows) {
+      const auto it = row.counters.find("active");
+      if (it == row.counters.end()) continue;
+      if (row.group == "rows" && row.set == "constrained") {
+        rows_times.push_back(row.time_us);
+        rows_active.push_back(it->second);
+      }
+    }
+    if (!rows_active.empty()) {
+      const double low = *std::min_element(rows_active.begin(), rows_active.end());
+      const double high = *std::max_element(rows_active.begin(), rows_active.end());
+      for (const auto& [key, row] : rows) {
+        const auto it = row.counters.find("active");
+        if (row.group == "solve" && row.mode == "cold" && row.set == "stress" && it != row.counters.end() && it->second >= low &&
+            it->second <= high) {
+          box_times.push_back(row.time_us);
+          box_active.push_back(it->second);
+        }
+      }
+      std::printf("constrained (rows, %zu instances, %.0f-%.0f active, median %.0f): median %.3f us (%.1f mv), max %.3f us (%.1f mv); "
+                  "box stress cold with %.0f-%.0f active (%zu instances, median %.0f): median %.3f us (%.1f mv), max %.3f us; ratio of "
+                  "medians %.2f\n",
+                  rows_times.size(), low, high, Median(rows_active), Median(rows_times), Median(rows_times) / unit, Max(rows_times),
+                  Max(rows_times) / unit, low, high, box_times.size(), Median(box_active), Median(box_times), Median(box_times) / unit,
+                  Max(box_times), Median(rows_times) / Median(box_times));
+    }
+  }
   for (const char* key : {"caps/default_caps", "caps/newton_disabled"}) {
     if (const Row* row = find(key)) {
       std::printf("%-22s: %.2f us CPU (%.2f us wall) = %.0f mat-vecs (newton %.0f, face solves %.0f, gradient %.0f) -> %.1f%% of 1 ms\n",
@@ -431,6 +494,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   ctx.offline = holdfast::qp_data::ComputeOffline(ctx.instances.front().hessian);
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(HOLDFAST_TEST_DATA_DIR) + "/qp_rows")) {
+    if (entry.path().extension() != ".txt") continue;
+    ctx.rows_instances.emplace_back(entry.path().stem().string(), holdfast::test::ReadRowsQpFile(entry.path().string()));
+  }
+  std::sort(ctx.rows_instances.begin(), ctx.rows_instances.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   ctx.hessian_float = ctx.offline.hessian.cast<float>();
   ctx.inverse_float = ctx.offline.inverse_hessian.cast<float>();
 
@@ -453,6 +521,16 @@ int main(int argc, char** argv) {
   for (const auto& qp : ctx.instances) {
     const std::string name = "rows_nc0/cold/" + qp.name;
     Register(name, "rows_nc0", qp.set, "cold", benchmark::RegisterBenchmark(name.c_str(), SolveRowsNoRows, &qp));
+  }
+  for (const auto& file : ctx.rows_instances) {
+    if (file.second.hessian.rows() != 60) continue;  // the QPs in U (n = 60), the thesis H
+    const std::string name = "rows/cold/" + file.first;
+    const auto* f = &file.second;
+    if (f->rows.rows() == 10) {
+      Register(name, "rows", "constrained", "cold", benchmark::RegisterBenchmark(name.c_str(), SolveRowsStored<10>, f));
+    } else if (f->rows.rows() == 20) {
+      Register(name, "rows", "constrained", "cold", benchmark::RegisterBenchmark(name.c_str(), SolveRowsStored<20>, f));
+    }
   }
   for (const auto& qp : ctx.instances) {
     const std::string name = "nlopt/" + qp.name;

@@ -113,6 +113,7 @@ struct RowsQpWorkspace {
   alignas(64) WorkVector<Scalar, Nz> x, step, row, direction, multipliers;
   alignas(64) Scalar row_value[Nc > 0 ? Nc : 1];
   alignas(64) Scalar row_norm[Nc > 0 ? Nc : 1];
+  Scalar metric[Nz + Nc];  ///< 1/√(nᵀMn) of the box bounds (M_ii) and of the rows (g_iᵀ M g_i)
   int active_index[Nz];
   std::uint8_t is_active[kConstraints];
   int num_active;  ///< set by every solve (no initialiser: the type stays trivial, so a controller can overlay two)
@@ -123,8 +124,8 @@ constexpr std::size_t RowsQpWorkspaceBytes(int nz, int nc, std::size_t scalar_by
   const auto padded = [](std::size_t bytes) { return (bytes + 63) / 64 * 64; };
   const auto n = static_cast<std::size_t>(nz);
   const auto c = static_cast<std::size_t>(nc > 0 ? nc : 1);
-  // row_norm, the indices, the flags (then aligned to int) and the count follow row_value unpadded.
-  const std::size_t tail = c * scalar_bytes + (4 * n + 2 * n + 2 * static_cast<std::size_t>(nc) + 3) / 4 * 4 + 4;
+  // row_norm, metric, the indices, the flags (then aligned to int) and the count follow row_value unpadded.
+  const std::size_t tail = c * scalar_bytes + (n + static_cast<std::size_t>(nc)) * scalar_bytes + (4 * n + 2 * n + 2 * static_cast<std::size_t>(nc) + 3) / 4 * 4 + 4;
   return 3 * padded(n * n * scalar_bytes) + 5 * padded(n * scalar_bytes) + padded(c * scalar_bytes) + padded(tail);
 }
 static_assert(sizeof(RowsQpWorkspace<double, 60, 20>) == RowsQpWorkspaceBytes(60, 20, sizeof(double)));
@@ -245,6 +246,11 @@ template <typename Scalar, int Nz, int Nc>
   w.x = -w.x;
 
   const auto norm_of = [&](int c) -> Scalar { return Constraints::IsBox(c) ? Scalar(1) : w.row_norm[Constraints::Index(c)]; };
+  // 1/√(nᵀMn): the violation times it is the distance in the metric of H, the scale of the dual
+  // step; the entering constraint is the farthest in that metric (the Euclidean distance took 48
+  // instead of 21 iterations on the stored constrained instances, measured).
+  for (int i = 0; i < Nz; ++i) w.metric[i] = Scalar(1) / std::sqrt(data.inverse_hessian[static_cast<std::ptrdiff_t>(i) * (Nz + 1)]);
+  for (int i = 0; i < Nc; ++i) w.metric[Nz + i] = Scalar(1) / std::sqrt(cons.UnsignedDot(2 * Nz + i, cons.MColumn(2 * Nz + i)));
   // A violation b − nᵀU relative to the bound's size: the rounding of nᵀU grows with |U| (a second
   // reading: an absolute tolerance made accurate solves at |U| ~ 1e5 kSolvedInaccurate).
   const auto relative = [&](int c, Scalar gap) -> Scalar { return gap / (norm_of(c) + abs(cons.Bound(c))); };
@@ -255,21 +261,30 @@ template <typename Scalar, int Nz, int Nc>
   // Violated means relatively (relative()); the most violated is the farthest as a distance in U,
   // (b − nᵀU)/‖n‖ — choosing by the relative measure instead took 37 instead of 27 iterations on
   // the stress instances (measured).
+  // One pass per kind, without divisions (the per-constraint form with Bound()/Value() and two
+  // divisions cost about as much as the rest of an iteration, measured).
+  const Scalar tolerance = settings.feasibility_tolerance;
   const auto most_violated = [&]() -> int {
     int chosen = -1;
     Scalar worst = Scalar(0);
-    for (int c = 0; c < kConstraints; ++c) {
-      const Scalar b = cons.Bound(c);
+    const auto consider = [&](int c, Scalar gap, Scalar b, Scalar norm, Scalar inverse_metric) {
       // Skip a constraint whose other side is active: with lower ≤ upper both can only be met
       // together, and an equality's far side shows the drift of the active one (rounding), which
       // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
-      if (w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0 || b == -kInfinity) continue;
-      const Scalar gap = b - cons.Value(c, w.x.data(), w.row_value);
-      const Scalar distance = gap / norm_of(c);
-      if (distance > worst && relative(c, gap) > settings.feasibility_tolerance) {
+      if (gap <= Scalar(0) || w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0) return;
+      const Scalar distance = gap * inverse_metric;
+      if (distance > worst && gap > tolerance * (norm + abs(b))) {
         worst = distance;
         chosen = c;
       }
+    };
+    for (int i = 0; i < Nz; ++i) {
+      consider(i, lower[i] - w.x(i), lower[i], Scalar(1), w.metric[i]);
+      consider(Nz + i, w.x(i) - upper[i], upper[i], Scalar(1), w.metric[i]);
+    }
+    for (int i = 0; i < Nc; ++i) {
+      if (row_lower[i] != -kInfinity) consider(2 * Nz + i, row_lower[i] - w.row_value[i], row_lower[i], w.row_norm[i], w.metric[Nz + i]);
+      if (row_upper[i] != kInfinity) consider(2 * Nz + Nc + i, w.row_value[i] - row_upper[i], row_upper[i], w.row_norm[i], w.metric[Nz + i]);
     }
     return chosen;
   };
