@@ -3,7 +3,8 @@
 
 usage: plot_validation.py OUT_DIR
 Reads OUT_DIR/summary.csv and OUT_DIR/<run>.csv; writes OUT_DIR/<run>.png (position and
-orientation panels), OUT_DIR/input_usage_{pitch,surge}.png (Figs 4.14 and 4.25) and
+orientation panels, with the bounds of OUT_DIR/constraints.csv dotted on them for constrained
+controllers), OUT_DIR/input_usage_{pitch,surge}.png (Figs 4.14 and 4.25) and
 OUT_DIR/peak_vs_certainty.png; for the arm scenario (docs/vehicles.md) also
 OUT_DIR/input_usage_arm_bluerov2.png (vertical thrusters, pitch and roll) and
 OUT_DIR/arm_wrench.png (the Reach Alpha 5's wrench on the BlueROV2). Needs Debian's
@@ -31,12 +32,19 @@ def column(rows, name, scale=1.0):
 
 
 ARM_SCENARIOS = ("arm_bluerov2",)
-SCENARIO_TITLES = {"arm_bluerov2": "BlueROV2 Heavy with the Reach Alpha 5 task"}
+SCENARIO_TITLES = {
+    "arm_bluerov2": "BlueROV2 Heavy with the Reach Alpha 5 task",
+    "pitch_envelope": "28 N m pitch moment (beyond capacity)",
+    "depth_ceiling": "recovery under a depth ceiling, 28 N m pitch moment",
+    "arm_envelope": "BlueROV2 Heavy recovery during the arm task",
+}
+# Scenario names with an underscore, so that the run id splits after them.
+COMPOUND_SCENARIOS = ARM_SCENARIOS + ("pitch_envelope", "depth_ceiling", "arm_envelope")
 
 
 def title_of(run_id):
     """'pitch_mpc_offset_free_c050_rate25_lag0.1' -> 'pitch disturbance, offset-free MPC (c=50%), rate limit 25 N, lag 0.1 s'."""
-    scenario = next((a for a in ARM_SCENARIOS if run_id.startswith(a + "_")), None)
+    scenario = next((a for a in COMPOUND_SCENARIOS if run_id.startswith(a + "_")), None)
     if scenario is not None:
         rest = run_id[len(scenario) + 1:]
     else:
@@ -49,14 +57,65 @@ def title_of(run_id):
     certainty = None
     if parts and parts[-1].startswith("c") and parts[-1][1:].isdigit():
         certainty = int(parts.pop()[1:])
-    names = {"mpc": "MPC", "mpc_offset_free": "offset-free MPC", "pilim": "PILIM", "open_loop": "open loop"}
+    names = {"mpc": "MPC", "mpc_offset_free": "offset-free MPC", "pilim": "PILIM", "open_loop": "open loop",
+             "mpc_pitch_envelope": "MPC with the soft pitch envelope", "mpc_depth_ceiling": "MPC with the hard depth ceiling",
+             "mpc_arm_envelope": "MPC with the soft attitude envelope"}
     label = names.get("_".join(parts), "_".join(parts).replace("_", " "))
     if certainty is not None:
         label += f" (c={certainty}%)"
     return ", ".join([SCENARIO_TITLES.get(scenario, f"{scenario} disturbance"), label] + extras)
 
 
-def plot_run(out, run_id):
+POSITION_STATES = ("x", "y", "z")
+ANGLE_STATES = ("phi", "theta", "psi")
+STATE_LABELS = {"x": "x", "y": "y", "z": "z", "phi": "φ", "theta": "θ", "psi": "ψ"}
+
+
+def read_constraints(out):
+    """OUT_DIR/constraints.csv (holdfast-validate, constrained controllers' runs), by run."""
+    path = os.path.join(out, "constraints.csv")
+    by_run = {}
+    if os.path.exists(path):
+        for r in read_csv(path):
+            by_run.setdefault(r["run"], []).append(r)
+    return by_run
+
+
+def draw_constraints(ax_position, ax_angle, rows, t, constraints):
+    """The bounds of constraints on the plotted states: a single state's as dashed lines on its
+    panel; a combination of states of one panel as its dashed curve with its bounds. Rows with
+    inputs (thrust budgets) are not drawn here."""
+    deg = 180.0 / math.pi
+    for c in constraints:
+        if c["inputs"] == "1" or not c["states"]:
+            continue
+        terms = [(name, float(value)) for name, value in (term.split(":") for term in c["states"].split(";"))]
+        names = [name for name, _ in terms]
+        if all(n in ANGLE_STATES for n in names):
+            ax, scale = ax_angle, deg
+        elif all(n in POSITION_STATES for n in names):
+            ax, scale = ax_position, 1.0
+        else:
+            continue
+        kind = "soft" if c["soft"] == "1" else "hard"
+        if len(terms) == 1 and terms[0][1] == 1.0:
+            label = f"{c['constraint']} ({kind})"
+            color = "k"
+        else:
+            expression = " ".join(f"{'+' if v >= 0 else '-'} {'' if abs(v) == 1 else f'{abs(v):g} '}{STATE_LABELS[n]}"
+                                  for n, v in terms).lstrip("+ ")
+            values = [sum(v * float(r[n]) for n, v in terms) * scale for r in rows]
+            line, = ax.plot(t, values, linestyle="--", linewidth=1.0, label=f"{expression}")
+            color = line.get_color()
+            label = f"{c['constraint']} ({kind})"
+        for bound in (c["lower"], c["upper"]):
+            value = float(bound)
+            if math.isfinite(value):
+                ax.axhline(value * scale, color=color, linestyle=":", linewidth=1.2, label=label)
+                label = None
+
+
+def plot_run(out, run_id, constraints=()):
     rows = read_csv(os.path.join(out, run_id + ".csv"))
     t = column(rows, "time_s")
     deg = 180.0 / math.pi
@@ -66,9 +125,10 @@ def plot_run(out, run_id):
     ax1.set_xlabel("time [s]")
     ax1.set_ylabel("position [m]")
     ax1.grid(True, alpha=0.3)
-    ax1.legend(loc="best")
     for name, label in (("phi", "φ"), ("theta", "θ"), ("psi", "ψ")):
         ax2.plot(t, column(rows, name, deg), label=label)
+    draw_constraints(ax1, ax2, rows, t, constraints)
+    ax1.legend(loc="best")
     ax2.set_xlabel("time [s]")
     ax2.set_ylabel("orientation [deg]")
     ax2.grid(True, alpha=0.3)
@@ -198,9 +258,10 @@ def main():
         sys.exit(__doc__)
     out = sys.argv[1]
     summary = read_csv(os.path.join(out, "summary.csv"))
+    constraints = read_constraints(out)
     for name in sorted(os.listdir(out)):
-        if name.endswith(".csv") and name not in ("summary.csv", "metrics.csv", "bench.csv"):
-            plot_run(out, name[:-4])
+        if name.endswith(".csv") and name not in ("summary.csv", "metrics.csv", "bench.csv", "constraints.csv"):
+            plot_run(out, name[:-4], constraints.get(name[:-4], ()))
     for scenario in ("pitch", "surge"):
         if any(r["scenario"] == scenario for r in summary):
             plot_input_usage(out, scenario, f"{scenario}_mpc_c100", f"{scenario}_pilim")

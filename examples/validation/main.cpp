@@ -281,6 +281,7 @@ int Run(int argc, char** argv) {
   }
   WriteSummaryCsv(out + "/summary.csv", runs);
   WriteMetricsCsv(out + "/metrics.csv", runs);
+  WriteConstraintsCsv(out + "/constraints.csv", runs);
   fmt::print("\n{}\nsummary: {}/summary.csv, metrics: {}/metrics.csv\n", ComparisonTable(runs), out, out);
   if (bench > 0) BenchCommand(runs, bench, out);
   if (!target_vectors.empty()) WriteTargetVectors(runs, target_vectors, target_steps);

@@ -6,7 +6,9 @@
 
 #include <fmt/format.h>
 
+#include "holdfast/gen/spec.hpp"
 #include "holdfast/runtime/mpc_step.hpp"
+#include "registry.hpp"
 
 namespace holdfast::validation {
 namespace {
@@ -67,6 +69,26 @@ void WriteRunCsv(const std::string& path, const RunResult& run) {
     }
     std::fprintf(f.handle, "%s\n", line.c_str());
   }
+}
+
+void WriteConstraintsCsv(const std::string& path, const std::vector<RunResult>& runs) {
+  static const char* const kStates[12] = {"u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi"};
+  std::string text;
+  for (const RunResult& r : runs) {
+    if (!r.spec.Generated()) continue;
+    const gen::ControllerSpec spec = gen::ParseSpecFile(FindController(r.spec.controller.name).spec_path);
+    for (const gen::ConstraintSpec& c : spec.constraints) {
+      std::string states;
+      for (int i = 0; i < 12 && i < c.state_coefficients.size(); ++i) {
+        if (c.state_coefficients(i) != 0.0) states += fmt::format("{}{}:{}", states.empty() ? "" : ";", kStates[i], c.state_coefficients(i));
+      }
+      text += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.spec.Id(), c.name, states, c.input_coefficients.isZero() ? 0 : 1, c.lower,
+                          c.upper, c.soft ? 1 : 0, c.first_step, c.last_step);
+    }
+  }
+  if (text.empty()) return;
+  File f(path);
+  std::fprintf(f.handle, "run,constraint,states,inputs,lower,upper,soft,first_step,last_step\n%s", text.c_str());
 }
 
 void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs) {

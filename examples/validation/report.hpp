@@ -21,6 +21,12 @@ void WriteSummaryCsv(const std::string& path, const std::vector<RunResult>& runs
 /// (the scenario's band), time at the thrust bounds, most active bounds per sample.
 void WriteMetricsCsv(const std::string& path, const std::vector<RunResult>& runs);
 
+/// The [[constraints]] of each generated controller's run that has them (read from its spec), one
+/// line per constraint: run, name, the states' coefficients ("phi:1;theta:-1", the 12 vehicle
+/// states), whether inputs enter, lower, upper, soft, steps; for the plots' bounds
+/// (scripts/plot_validation.py). Nothing is written when no run has constraints.
+void WriteConstraintsCsv(const std::string& path, const std::vector<RunResult>& runs);
+
 /// The summary next to the thesis's figures, as text.
 std::string ComparisonTable(const std::vector<RunResult>& runs);
 
