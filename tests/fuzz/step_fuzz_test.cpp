@@ -1,137 +1,20 @@
-// Seeded random driver for the step fuzz cases (runs under g++ in every test run; the libFuzzer
-// target libfuzzer_step.cpp explores the same cases coverage-guided, scripts/fuzz). Every
-// generated controller, float included, with its own data and with a copy whose iteration caps
-// are starved (so the capped path is fuzzed too). Each controller's run prints the share of cases
-// on each step path and asserts a minimum for each: a fuzz that never reaches a path tests
-// nothing there.
+// The seeded fuzz driver's every-run test cases (step_fuzz_driver.hpp; runs under g++ in every
+// test run, the libFuzzer target libfuzzer_step.cpp explores the same cases coverage-guided,
+// scripts/fuzz): 10⁶ cases over the box-only controllers, 10⁵ over the constrained ones (their
+// 10⁶-case run is step_fuzz_long_test.cpp, ctest label "long"), and the reproducers of what the
+// constrained runs found.
 #include <doctest/doctest.h>
 
-#include <array>
-#include <cstdio>
+#include <algorithm>
 #include <memory>
-#include <random>
-#include <vector>
+#include <string>
 
 #include "controllers.hpp"
 #include "step_fuzz.hpp"
+#include "step_fuzz_driver.hpp"
 
 namespace holdfast::fuzz {
 namespace {
-
-/// Byte buffers biased towards cases the solver must really work on. Per case a regime: every
-/// entry near station (the unconstrained path), in the operating regime (constrained), or
-/// huge-but-valid; sometimes one special value among them; sometimes fully random bytes. The
-/// last two entries are the warm start and the previous thrust, mostly honest.
-class CaseGenerator {
- public:
-  explicit CaseGenerator(std::uint32_t seed) : rng_(seed) {}
-  const std::vector<std::uint8_t>& Next(int entries) {
-    bytes_.clear();
-    const int regime = static_cast<int>(rng_() % 100);
-    const int special_at = regime < 80 ? -1 : static_cast<int>(rng_() % static_cast<unsigned>(entries + 2));
-    for (int e = 0; e < entries + 2; ++e) {
-      if (regime >= 95) {
-        for (int k = 0; k < 9; ++k) bytes_.push_back(static_cast<std::uint8_t>(rng_()));
-        continue;
-      }
-      std::uint8_t selector;
-      if (e == special_at) {
-        selector = static_cast<std::uint8_t>(rng_() % 7);              // NaN, Inf, 1e300, denormal, huge, edges
-      } else if (e >= entries) {
-        selector = static_cast<std::uint8_t>(rng_() % 8 == 0 ? rng_() % 7 : 9);  // memory: mostly honest
-      } else if (regime < 30) {
-        selector = 9;                                                 // near station
-      } else if (regime < 36) {
-        selector = static_cast<std::uint8_t>(4 + rng_() % 2);         // huge but valid
-      } else {
-        selector = static_cast<std::uint8_t>(7 + rng_() % 2);         // operating regime
-      }
-      selector = static_cast<std::uint8_t>(selector | (rng_() & 0x10));
-      bytes_.push_back(selector);
-      bytes_.push_back(static_cast<std::uint8_t>(rng_()));
-      if (selector % 16 >= 10) {
-        for (int k = 0; k < 7; ++k) bytes_.push_back(static_cast<std::uint8_t>(rng_()));
-      }
-    }
-    return bytes_;
-  }
-
- private:
-  std::mt19937 rng_;
-  std::vector<std::uint8_t> bytes_;
-};
-
-// 10⁶ cases in total (docs/reliability.md: the command for a longer run). The sanitizer build
-// (scripts/test, stage 1) runs a tenth of them: instrumented code is about 10× slower there, and
-// the full count runs uninstrumented in stage 2.
-#ifndef HOLDFAST_FUZZ_CASES_PERCENT
-#define HOLDFAST_FUZZ_CASES_PERCENT 100
-#endif
-constexpr long Scaled(long cases) { return cases * HOLDFAST_FUZZ_CASES_PERCENT / 100; }
-
-/// Minimum shares of the cases (of the variant with the generated caps) on each path, and of
-/// capped steps with starved caps. Chosen at about half the shares measured with these seeds
-/// (printed by every run), so that a generator change that stops reaching a path fails.
-struct PathShares {
-  double unconstrained, minimiser, linear_term, invalid, capped_when_starved;
-};
-
-template <typename Controller>
-void Campaign(const char* name, std::uint32_t seed, long cases, const PathShares& minimum) {
-  using Problem = typename Controller::Problem;
-  const int entries = 2 * Problem::kNumStates + Problem::kNumPreviewed * Problem::kHorizon;
-  Problem starved = Controller::problem();
-  starved.max_newton_iterations = 1;
-  starved.max_gradient_iterations = 3;
-  auto workspace = std::make_unique<typename Controller::Workspace>();
-  runtime::MpcReset(*workspace);
-  CaseGenerator generator(seed);
-  long failures = 0;
-  std::array<long, 4> paths{};  // by StepPath
-  std::array<long, 4> statuses{};  // by SolveStatus
-  long normal_cases = 0, starved_cases = 0, starved_capped = 0;
-  for (long k = 0; k < cases; ++k) {
-    const auto& bytes = generator.Next(entries);
-    const bool starve = k % 4 == 3;
-    const CaseOutcome outcome = CheckStep(starve ? starved : Controller::problem(), bytes.data(), bytes.size(), *workspace);
-    if (!outcome.ok && ++failures <= 5) FAIL_CHECK(name << ": contract broken at case " << k);
-    if (starve) {
-      ++starved_cases;
-      starved_capped += outcome.status == runtime::SolveStatus::kMaxIterations ? 1 : 0;
-    } else {
-      ++normal_cases;
-      ++paths[static_cast<std::size_t>(outcome.path)];
-      ++statuses[static_cast<std::size_t>(outcome.status)];
-    }
-    if (k % 1000 == 999) runtime::MpcReset(*workspace);
-  }
-  const auto share = [&](long n, long of) { return of > 0 ? static_cast<double>(n) / static_cast<double>(of) : 0.0; };
-  const double unconstrained = share(paths[static_cast<std::size_t>(runtime::StepPath::kUnconstrained)], normal_cases);
-  const double minimiser = share(paths[static_cast<std::size_t>(runtime::StepPath::kMinimiser)], normal_cases);
-  const double linear_term = share(paths[static_cast<std::size_t>(runtime::StepPath::kLinearTerm)], normal_cases);
-  const double invalid = share(paths[static_cast<std::size_t>(runtime::StepPath::kInvalidInput)], normal_cases);
-  const double capped = share(starved_capped, starved_cases);
-  std::printf("fuzz %-28s %7ld cases: paths unconstrained %.3f, minimiser %.3f, linear term %.3f, invalid %.3f; "
-              "status converged %.3f, max_iterations %.4f, solved_inaccurate %.4f; starved caps: max_iterations %.3f\n",
-              name, cases, unconstrained, minimiser, linear_term, invalid,
-              share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kConverged)], normal_cases),
-              share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kMaxIterations)], normal_cases),
-              share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kSolvedInaccurate)], normal_cases), capped);
-  CHECK(failures == 0);
-  CHECK(unconstrained >= minimum.unconstrained);
-  CHECK(minimiser >= minimum.minimiser);
-  CHECK(linear_term >= minimum.linear_term);
-  CHECK(invalid >= minimum.invalid);
-  CHECK(capped >= minimum.capped_when_starved);
-}
-
-// Double controllers: every path. Float controllers never take the minimiser path (its a-priori
-// term is not rigorous in float), so their minimum there is 0.
-// Measured at 2026-12-17 (smallest over the double controllers): unconstrained 0.081, minimiser
-// 0.083, linear term 0.050, invalid 0.229, capped when starved 0.451; float: 0.301, –, 0.470,
-// 0.229, 0.466.
-constexpr PathShares kDouble{0.04, 0.04, 0.025, 0.1, 0.2};
-constexpr PathShares kFloat{0.15, 0.0, 0.2, 0.1, 0.2};
 
 TEST_CASE("fuzz: koch2017 keeps its contract on 300000 seeded cases, every step path reached (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
   Campaign<Koch2017>("koch2017", 2017u, Scaled(300000), kDouble);
@@ -153,6 +36,76 @@ TEST_CASE("fuzz: bluerov2_heavy keeps its contract on 100000 seeded cases, every
 }
 TEST_CASE("fuzz: bluerov2_heavy_offset_free keeps its contract on 70000 seeded cases, every step path reached (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
   Campaign<Bluerov2HeavyOffsetFree>("bluerov2_heavy_offset_free", 9u, Scaled(70000), kDouble);
+}
+
+// ---- Constrained controllers: 10⁵ cases per run (the 10⁶-case run: step_fuzz_long_test.cpp) ----
+
+TEST_CASE("fuzz: koch2017_pitch_envelope keeps the constrained contract on 30000 seeded cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  RowsCampaign<Koch2017PitchEnvelope>("koch2017_pitch_envelope", 50u, Scaled(30000), kSoftRowsMinimum, kPitchEnvelope);
+}
+TEST_CASE("fuzz: koch2017_depth_ceiling keeps the constrained contract on 30000 seeded cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  RowsCampaign<Koch2017DepthCeiling>("koch2017_depth_ceiling", 51u, Scaled(30000), kHardRowsMinimum, kDepthCeiling);
+}
+TEST_CASE("fuzz: bluerov2_heavy_arm_envelope keeps the constrained contract on 10000 seeded cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  RowsCampaign<Bluerov2HeavyArmEnvelope>("bluerov2_heavy_arm_envelope", 52u, Scaled(10000), kSoftRowsMinimum, kArmEnvelope);
+}
+TEST_CASE("fuzz: koch2017_pitch_envelope_float keeps the constrained contract on 30000 seeded cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  RowsCampaign<Koch2017PitchEnvelopeFloat>("koch2017_pitch_envelope_float", 53u, Scaled(30000), kSoftRowsMinimum, kPitchEnvelope);
+}
+
+// ---- Reproducers of the constrained runs' findings ----
+
+// Found by the depth-ceiling campaigns (seed 51: 13–20 of 30 000 cases, 113–116 of 250 000; every
+// one reproduces from a reset workspace). Here a clean one: the vehicle rising at 0.65 m/s, 0.4 m
+// deep, the ceiling at z = −0.05 m, everything else at station and no preview. It cannot stop in
+// 0.45 m: the hard rows z_k ≥ −0.05 have no plan within the box (proved row by row below), and
+// docs/solver.md §9b says the step then returns the plan of least violation, status infeasible,
+// path rows_relaxed. Measured at 9d1fb4f: path rows, status solved_inaccurate, a bound of 5e10
+// (the rows solver's multipliers diverging) and a plan far from the least violation (printed);
+// the thrust is within its bounds. Fixed since: a solved-inaccurate rows solve whose violation
+// exceeds √tolerance of the box is taken as infeasible (mpc_step.hpp). Not a knife edge: 196 of 200 states within 10⁻³ of this one do
+// the same (near w = −0.5 m/s, z = 0.15 m it flips with the last bit of z). (At c944c3f, before
+// the rows solver's entering rule changed in e1d9516, q = −0.07 rad/s at the ceiling with a
+// previewed heave ramp w3 = −12·(j+1) N did the same; it now gives rows_relaxed.)
+TEST_CASE("fuzz finding: koch2017_depth_ceiling rising towards the ceiling too fast to stop returns the least-violation plan") {
+  using C = Koch2017DepthCeiling;
+  using Problem = C::Problem;
+  constexpr int Nz = Problem::kNumDecisionVariables, Nq = Problem::kNumParameters;
+  namespace ceiling = generated::koch2017_depth_ceiling;
+  const Problem& p = C::problem();
+  CaseSignals<Problem> signals;
+  signals.x.setZero();
+  signals.x(StateIndex<C>("w")) = -0.65;  // heave velocity, + down: rising
+  signals.x(StateIndex<C>("z")) = 0.4;
+  signals.reference.setZero();
+  signals.preview.setZero();
+  auto w = std::make_unique<C::Workspace>();
+  runtime::MpcReset(*w);
+  const CaseOutcome outcome = CheckSignals(p, signals, *w);
+  REQUIRE(outcome.infeasible_proved);  // no plan within the box holds the ceiling
+  CHECK(outcome.ok);                   // the rest of the fuzz contract holds
+  // The plan's predicted depth z_k = g_kᵀU + o_k against the ceiling and against the deepest
+  // z_k any plan within the box reaches.
+  std::string rows;
+  for (int r = 0; r < Problem::kNumRows; ++r) {
+    double plan = p.row_offset[r], deepest = p.row_offset[r];
+    for (int q = 0; q < Nq; ++q) {
+      const double term = p.row_parameter_map[r * Nq + q] * w->parameters(q);
+      plan += term;
+      deepest += term;
+    }
+    for (int k = 0; k < Nz; ++k) {
+      const double g = p.row_matrix[r * Nz + k];
+      plan += g * w->solution(k);
+      deepest += std::max(g * w->lower(k), g * w->upper(k));
+    }
+    rows += "\n  " + std::string(ceiling::kRowNames[r]) + ": plan " + std::to_string(plan) + " m, deepest reachable " +
+            std::to_string(deepest) + " m (ceiling " + std::to_string(p.row_lower[r]) + " m)";
+  }
+  MESSAGE("path " << std::string(runtime::ToString(outcome.path)) << ", status " << std::string(runtime::ToString(outcome.status))
+                  << ", bound " << outcome.optimality << rows);
+  CHECK(outcome.status == runtime::SolveStatus::kInfeasible);
+  CHECK(outcome.path == runtime::StepPath::kRowsRelaxed);
 }
 
 }  // namespace

@@ -40,6 +40,14 @@
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
 ///   solver's active set; MpcReset() forgets it. A warm start that is not finite or beyond the
 ///   solver's input limit (memory corruption, a caller's write) is not used: the solve is cold.
+/// - Constrained controllers (Nc > 0 rows, docs/solver.md §9b): the thrust is the first stage of
+///   the plan that meets every row (path kRows), lets soft rows give way at their price, or, when
+///   the hard rows have no common point with the box, violates them least (path kRowsRelaxed,
+///   status kInfeasible); at a rows cap the box-only solve's (kRowsFallback, kMaxIterations). On
+///   the rows paths kConverged means the rows solver finished with no row violated beyond its
+///   relative tolerance; StepInfo::optimality is then its estimate (docs/solver.md §9a), not a
+///   rigorous bound and often above `tolerance` (the reference checks, not the certificate, give
+///   the accuracy: 1e-7 N on the recorded constrained steps).
 /// - Offset-free controllers (Nd > 0) first run the generated steady-state Kalman filter,
 ///     x⁻ = A x̂ + B δu_prev + W_p w_prev + W_d d̂ + e,  ε = (x_measured − x_p) − x⁻,
 ///     x̂ = x⁻ + L_x ε,  d̂ = d̂ + L_d ε,
@@ -697,7 +705,24 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
                                                   w.row_upper_now.data(), rows_settings, *hard_solver, w.solution.data());
     int iterations = rows.iterations;
     bool relaxed = false;  // the least-violation plan of infeasible hard rows
-    bool done = rows.status == SolveStatus::kConverged || rows.status == SolveStatus::kSolvedInaccurate;
+    // Solved: converged, or solved-inaccurate with the rows' violation at the returned point
+    // within √tolerance (relative). A larger violation is an infeasible set the dual steps did
+    // not prove so (multipliers diverging, the iterate clamped to the box: found by the fuzz
+    // driver, a vehicle rising too fast to stop below a hard ceiling reported solved-inaccurate).
+    // The violation is a distance in U [input units], measured against the box's size.
+    const double box_size = 1.0 + static_cast<double>(w.lower.cwiseAbs().cwiseMax(w.upper.cwiseAbs()).maxCoeff());
+    const double accepted_violation = std::sqrt(static_cast<double>(rows_settings.feasibility_tolerance)) * box_size;
+    // With hard rows, a solved-inaccurate solve goes on to the least-violation plan, which tells
+    // whether the hard rows could be met (a fuzz finding: infeasible rows reported solved).
+    const bool has_hard_rows = Ns == 0 || Ns > p.num_soft_slacks;
+    const auto acceptable = [&](const RowsQpInfo& r) {
+      return r.status == SolveStatus::kConverged ||
+             (r.status == SolveStatus::kSolvedInaccurate && r.violation <= accepted_violation);
+    };
+    const auto solved = [&](const RowsQpInfo& r) {
+      return r.status == SolveStatus::kConverged || (!has_hard_rows && acceptable(r));
+    };
+    bool done = solved(rows);
     if constexpr (Ns > 0) {
       // The QP over [U; s]: soft rows' slacks priced ρ; hard rows' slacks fixed at 0 (`relax`:
       // free, priced high: the plan of least violation). Slacks start at 0 (decoupled_tail).
@@ -724,7 +749,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
                                             w.row_lower_now.data(), w.row_upper_now.data(), rows_settings, *soft_solver,
                                             w.soft_solution.data());
         iterations += rows.iterations;
-        done = rows.status == SolveStatus::kConverged || rows.status == SolveStatus::kSolvedInaccurate;
+        done = solved(rows);
         soft_ran = true;
       };
       // The hard solve stopped because a soft row's multiplier passed its price
@@ -733,9 +758,17 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
       if (!done && rows.status != SolveStatus::kInvalidInput && p.num_soft_slacks > 0) soft_solve(false);
       // The hard rows have no common point with the box (with the soft rows relaxed): the plan of
       // least violation.
-      if (!done && rows.status == SolveStatus::kInfeasible && Ns > p.num_soft_slacks) {
+      if (!done && (rows.status == SolveStatus::kInfeasible || rows.status == SolveStatus::kSolvedInaccurate) &&
+          Ns > p.num_soft_slacks) {
         soft_solve(true);
-        relaxed = done;
+        done = acceptable(rows);
+        // The least-violation plan; a hard row's slack above the rounding level says the hard
+        // rows could not all be met (else the relaxed solve found them feasible after all).
+        if (done) {
+          Scalar largest_hard = Scalar(0);
+          for (int k = p.num_soft_slacks; k < Ns; ++k) largest_hard = w.soft_solution(Nz + k) > largest_hard ? w.soft_solution(Nz + k) : largest_hard;
+          relaxed = largest_hard > rows_settings.feasibility_tolerance * (Scalar(1) + w.soft_solution.template head<Nz>().template lpNorm<Eigen::Infinity>());
+        }
       }
       if (done && soft_ran) {
         w.solution = w.soft_solution.template head<Nz>();
@@ -764,7 +797,8 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
       return info;
     }
     finish(solve, StepPath::kRowsFallback);
-    info.status = rows.status;
+    // A rows solve that ended solved-inaccurate beyond the accepted violation did not meet the rows.
+    info.status = rows.status == SolveStatus::kSolvedInaccurate ? SolveStatus::kInfeasible : rows.status;
     info.newton_iterations += iterations;
     return info;
   }

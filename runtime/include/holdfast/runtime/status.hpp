@@ -9,7 +9,8 @@ namespace holdfast::runtime {
 
 /// What a solve or a step returned. The output is within its bounds and finite in every case.
 enum class SolveStatus : std::uint8_t {
-  kConverged,         ///< certified error bound (SolveInfo::optimality) ≤ the tolerance
+  kConverged,         ///< certified error bound (SolveInfo::optimality) ≤ the tolerance (box QPs; SolveRowsQp and
+                      ///< the constrained step: no row violated beyond its relative tolerance, the bound an estimate)
   kMaxIterations,     ///< an iteration cap was hit; output is the feasible iterate with the smallest
                       ///< bound seen, safe to apply; SolveInfo::optimality bounds its error
   kInvalidInput,      ///< non-finite or too large input, lb > ub, or invalid data/settings;
