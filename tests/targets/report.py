@@ -22,15 +22,47 @@ def _steps(r, *sets):
 # StepWithReadings() at the caps with worst-case readings (target_test.cpp, section 5).
 CAP_SETS = ("cap_stress", "cap_recovery", "cap_estimated")
 
+# Constrained controllers (rows, scenario_steps.cpp): their bound at the caps is held to the same
+# budget as the others (10 % of Ts on the M7, Ts on the M4) and the verdict is printed, but a miss
+# does not fail the report yet: the constrained step's caps are the runtime's to choose (issue 17).
+ROWS_BUDGET_ENFORCED = False
 
-def _budget(tg, c, instructions, sample_time):
-    """(ms at the budget CPI, the budget [ms], verdict, missed) of a worst case on target tg."""
+
+def _budget(tg, c, instructions, sample_time, rows=False):
+    """(ms at the budget CPI, the budget [ms], verdict, missed) of a worst case on target tg;
+    `missed` only where the target is enforced."""
     at_budget = _ms(instructions, tg.clock_mhz, tg.budget_cpi)
     limit = sample_time * 1e3 * tg.budget_fraction
-    applies = c in tg.budget_controllers
-    missed = applies and at_budget > limit
-    verdict = ("**missed**" if missed else "met") if applies else "(no target)"
-    return at_budget, limit, verdict, missed
+    applies = c in tg.budget_controllers or (rows and tg.budget_fraction is not None)
+    over = applies and at_budget > limit
+    verdict = ("**missed**" if over else "met") if applies else "(no target)"
+    if rows and over and not ROWS_BUDGET_ENFORCED:
+        verdict = "**missed** (reported, not enforced)"
+    return at_budget, limit, verdict, over and (not rows or ROWS_BUDGET_ENFORCED)
+
+
+def _scenario(r, unconstrained=None):
+    """The recorded run's steps (set scenario) of a constrained controller; with `unconstrained`
+    True / False only those on / off the unconstrained path."""
+    paths = r["info"].get("paths", {})
+    return [s for s in _steps(r, "scenario")
+            if unconstrained is None or (paths.get(s["label"]) == "unconstrained") == unconstrained]
+
+
+def _figures(r):
+    """(unconstrained median, constrained max, at the caps) of a result: the QP test vectors'
+    sets, or for a constrained controller its recorded run and its rows bound."""
+    if r.get("rows"):
+        unc = _scenario(r, True)
+        con = _scenario(r, False)
+        bound = (r["rows"].get("bound") or {}).get("instructions")
+        return (statistics.median(s["instructions"] for s in unc) if unc else None,
+                max((s["instructions"] for s in con), default=None), bound)
+    unc = _steps(r, "pitch")
+    con = _steps(r, "stress", "recovery")
+    cap = _steps(r, *CAP_SETS)
+    return (statistics.median(s["instructions"] for s in unc) if unc else None,
+            max((s["instructions"] for s in con), default=None), max((s["instructions"] for s in cap), default=None))
 
 
 def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance, flags, source, misses=(), skipped=None,
@@ -40,7 +72,8 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     (and "float_vs_double") whose checks did not run."""
     misses = list(misses)
     skipped = skipped or {}
-    controllers = ("koch2017", "koch2017_float", "koch2017_estimator", "koch2017_estimator_float")
+    controllers = ("koch2017", "koch2017_float", "koch2017_estimator", "koch2017_estimator_float", "koch2017_pitch_envelope",
+                   "koch2017_depth_ceiling", "koch2017_pitch_envelope_float")
     order = [(t, c) for t in targets for c in controllers if (t, c) in results]
     order += sorted(k for k in results if k not in order)
     out = []
@@ -73,12 +106,7 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         stack = r["info"].get("step_stack_bytes")
         static = st.get("bytes")
         static_txt = "–" if static is None else (f"{_n(static)}+alloca" if st.get("dynamic") else _n(static))
-        unc = _steps(r, "pitch")
-        con = _steps(r, "stress", "recovery")
-        cap = _steps(r, *CAP_SETS)
-        med = statistics.median(s["instructions"] for s in unc) if unc else None
-        cmax = max((s["instructions"] for s in con), default=None)
-        kmax = max((s["instructions"] for s in cap), default=None)
+        med, cmax, kmax = _figures(r)
         w(f"| {tg.title} | {c} | {_n(fp.get('flash'))} | {_n(fp.get('problem_data'))} | {_n(fp.get('ram'))} | "
           f"{_n(stack)} / {static_txt} | {_n(None if med is None else int(med))} | {_n(cmax)} | {_n(kmax)} |")
         if stack is not None and stack > budget:
@@ -111,17 +139,12 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         if not tg.clock_mhz:
             continue
         r = results[(t, c)]
-        unc = _steps(r, "pitch")
-        con = _steps(r, "stress", "recovery")
-        cap = _steps(r, *CAP_SETS)
-        if not (unc and con and cap):
+        med, cmax, kmax = _figures(r)
+        if med is None or cmax is None or kmax is None:
             continue
         lo, hi = tg.cpi
-        med = statistics.median(s["instructions"] for s in unc)
-        cmax = max(s["instructions"] for s in con)
-        kmax = max(s["instructions"] for s in cap)
         rng = lambda n: f"{_ms(n, tg.clock_mhz, lo):.2f}–{_ms(n, tg.clock_mhz, hi):.2f}"
-        at_budget, limit, verdict, missed = _budget(tg, c, kmax, sample_time)
+        at_budget, limit, verdict, missed = _budget(tg, c, kmax, sample_time, rows=bool(r.get("rows")))
         if missed:
             misses.append(f"{t} {c}: {at_budget:.1f} ms at the caps > {limit:.1f} ms")
         w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {rng(med)} | {rng(cmax)} | {rng(kmax)} | {at_budget:.2f} | "
@@ -156,7 +179,7 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     caps = {}
     for (t, c), r in results.items():
         cap = [s for s in r["steps"] if s["set"] in CAP_SETS]
-        if cap:
+        if cap and not r.get("rows"):
             caps[c] = (max(s["newton"] for s in cap), max(s["gradient"] for s in cap))
     if caps:
         w("At the caps: every stress instance (cold) and the recovery recording (warm-started) stepped with a")
@@ -164,7 +187,11 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
         w("problem's `max_gradient_iterations` after using up to `max_newton_iterations` (reached: " +
           ", ".join(f"{c} {n} Newton / {g} gradient" for c, (n, g) in sorted(caps.items())) + ").")
         w("Unconstrained: the pitch recording (no bound active, warm-started); constrained: the stress instances")
-        w("(cold) and the recovery recording (warm-started, 1–47 active bounds).\n")
+        w("(cold) and the recovery recording (warm-started, 1–47 active bounds). Constrained controllers (rows): the")
+        w("steps of their recorded run on and off the unconstrained path, and their bound at the caps (below).\n")
+    constrained = [(t, c) for t, c in order if results[(t, c)].get("rows")]
+    if constrained:
+        _rows_section(w, targets, results, constrained, sample_time)
 
     # ---- bit-exactness
     w("## Target output against the host\n")
@@ -219,8 +246,8 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     w("`malloc calloc realloc free _sbrk … operator new/delete (_Znw*, _Zna*, _Zdl*, _Zda*)`, `__cxa_*`,")
     w("`_Unwind_*`, `__gxx_personality*`, `__aeabi_unwind_cpp_pr*`, `std::__throw_*`, typeinfo/vtables")
     w("(`_ZTI _ZTS _ZTV`), and on the Cortex-M4F (single-precision FPU) any double helper in the float controller")
-    w("but `__aeabi_f2d` (the widening of its bound into `StepInfo::optimality`): double arithmetic there runs in")
-    w("software. All builds are `-DNDEBUG` (Eigen's `EIGEN_NO_MALLOC` only asserts). A negative probe")
+    w("but `__aeabi_f2d` (the widening of its bound into `StepInfo::optimality`), libm's double `sqrt` included:")
+    w("double arithmetic there runs in software. All builds are `-DNDEBUG` (Eigen's `EIGEN_NO_MALLOC` only asserts). A negative probe")
     w("(tests/targets/heap_probe.cpp: `new[]`, `std::array::at`) must be flagged, so the check is known to bite.\n")
     w("| target | files checked | violations | probe flagged | double in software (M4) |")
     w("|---|---:|---|---|---|")
@@ -278,6 +305,81 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
     return "\n".join(out), misses
 
 
+def rows_cap_for_budget(bound, budget_instructions):
+    """The largest max_row_iterations (one cap for every rows solve, as the problem has) with which
+    the bound stays within `budget_instructions`, the box caps unchanged; 0 when none does (the
+    step's fixed work and the box fallback at its caps alone exceed it)."""
+    best = None
+    for e in bound["per_step"]:
+        fixed = e["cap_box"] + e["relaxed_setup"]
+        rate = sum(bound["costs"].values())
+        credit = sum(e["base"][s] * c for s, c in bound["costs"].items())
+        n = int((budget_instructions - fixed + credit) // rate) if rate > 0 else 0
+        n = max(n, 0)
+        best = n if best is None else min(best, n)
+    return best or 0
+
+
+def _rows_section(w, targets, results, constrained, sample_time):
+    """The constrained controllers' worst case (tests/targets/scenario_steps.cpp RowsWorstCase, targets.py rows_worst_case)."""
+    w("### Constrained controllers (rows)\n")
+    w("A constrained step (Nc > 0 rows) that the unconstrained minimiser does not settle runs up to three rows solves")
+    w("(`SolveRowsQp`: every row hard; the soft QP over [U; s] when it has soft rows and the hard one did not finish;")
+    w("the plan of least violation when the hard rows have no common point with the box), then, when none finished,")
+    w("the box solve as the fallback. Each rows solve is capped by `max_row_iterations` (0: its default")
+    w("5·(n + Nc) + 20), the box solve by its two caps. No setting of the problem makes the rows solver run to its")
+    w("cap (it stops when no constraint is violated by more than its own feasibility tolerance), so the worst case is")
+    w("measured in parts on the target, on the controller's own recorded run (holdfast-validate --target-vectors: the")
+    w("scenario in which its rows decide, 200 samples, replayed in order), every 10th sample on the constrained path:")
+    w("`cap_box`, the step with every rows solve stopped at once (`max_row_iterations` = 1) and the box fallback at")
+    w("both caps (a tolerance no certificate reaches); each rows solve of that sample capped at 1, 2, …, the")
+    w("difference between consecutive caps being the cost of one iteration at the active set it has there; and on")
+    w("the first and last of those samples the full working set (the variables fixed at a point no face's optimum:")
+    w("one box bound more per iteration up to all n; and with the first Nc variables free and every row an")
+    w("equality, rows entering as the set fills). At the caps = cap_box + Σ over the rows solves the step can run")
+    w("of (cap − the iterations cap_box ran) × the most expensive iteration measured (the relaxed solve, absent from")
+    w("cap_box, with its set-up). The second bound takes the most expensive iteration of the recorded QPs only.\n")
+    w("| target | controller | recorded run: median / max (path rows) | cap_box (max) | rows caps | most expensive iteration: recorded QPs | at a full working set |")
+    w("|---|---|---:|---:|---|---|---|")
+    for t, c in constrained:
+        r = results[(t, c)]
+        rows = r["rows"]
+        con = _scenario(r, False)
+        med = statistics.median(s["instructions"] for s in con) if con else None
+        cmax = max((s["instructions"] for s in con), default=None)
+        caps = rows["caps"]
+        cap_text = " / ".join(f"{n} {caps[n]}" for n in rows["solves"]) + f"; box {caps.get('box_newton')} / {caps.get('box_gradient')}"
+        it = lambda kind: "; ".join(f"{n} {_n(round(d[kind]['cost']))} (a = {d[kind]['active']})"
+                                    for n, d in rows["per_iteration"].items() if d.get(kind)) or "–"
+        w(f"| {targets[t].title} | {c} | {_n(None if med is None else int(med))} / {_n(cmax)} | {_n(rows['cap_box_max'])} | "
+          f"{cap_text} | {it('recorded')} | {it('full')} |")
+    w("")
+    w("| target | controller | at the caps: instructions (cap_box + rows solves) | [ms] | budget CPI [ms] | % of Ts | "
+      "recorded iterations only: instructions, budget CPI [ms] | budget [ms] | verdict | max_row_iterations within the budget "
+      "(full / recorded) |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---|---:|")
+    for t, c in constrained:
+        tg = targets[t]
+        if not tg.clock_mhz:
+            continue
+        rows = results[(t, c)]["rows"]
+        b, br = rows.get("bound"), rows.get("bound_recorded")
+        if not b:
+            continue
+        lo, hi = tg.cpi
+        parts = " + ".join(f"{k} {_n(v)}" for k, v in b["parts"].items())
+        at_budget, limit, verdict, _ = _budget(tg, c, b["instructions"], sample_time, rows=True)
+        budget_instructions = limit * 1e-3 * tg.clock_mhz * 1e6 / tg.budget_cpi
+        n_full = rows_cap_for_budget(b, budget_instructions)
+        n_rec = rows_cap_for_budget(br, budget_instructions) if br else None
+        rec = f"{_n(br['instructions'])}, {_ms(br['instructions'], tg.clock_mhz, tg.budget_cpi):.1f}" if br else "–"
+        w(f"| {tg.title} at {tg.clock_mhz} MHz | {c} | {_n(b['instructions'])} ({parts}) | "
+          f"{_ms(b['instructions'], tg.clock_mhz, lo):.1f}–{_ms(b['instructions'], tg.clock_mhz, hi):.1f} | {at_budget:.1f} | "
+          f"{100 * at_budget / (sample_time * 1e3):.0f} | {rec} | {limit:.0f} ({tg.budget_fraction * 100:.0f} % of Ts) | {verdict} | "
+          f"{n_full or 'none'} / {n_rec if n_rec else 'none'} |")
+    w("")
+
+
 STATIC_TEXT = """## How the checks work
 
 `scripts/test` installs the cross tools (`scripts/setup --cross`) and runs them as ctest tests; `scripts/targets`
@@ -315,6 +417,13 @@ it empties the results and starts a run id that every result carries, and the re
 recordings of the double controller in closed loop on the koch2017 plant: the recovery from x = 2 m, z = 1 m,
 θ = 20°, ψ = 30° (25 samples) and the pitch ramp with a certain preview (36 samples, 4–11 s), both replayed
 in order with warm starts. Numbers are hexadecimal floating literals (exact).
+
+The constrained controllers (rows) are stepped on a recorded run of their own instead
+(`scenario_steps.cpp`, the image `targets.py count` builds for any controller): the main build runs
+`holdfast-validate --scenario <scenario> --controller <label> --certainty 100 --target-vectors … --target-steps 200`
+(koch2017_pitch_envelope and koch2017_pitch_envelope_float on `pitch_envelope`, koch2017_depth_ceiling on
+`depth_ceiling`: 200 samples, the whole 40 s) and each image checks every step against the recorded host thrust
+within the two bounds, besides the bit-for-bit comparison with the host image.
 
 ### Bit-exactness
 

@@ -95,7 +95,8 @@ HEAP = re.compile(r"^(malloc|calloc|realloc|free|_malloc_r|_calloc_r|_realloc_r|
                   r"aligned_alloc|posix_memalign|memalign|_Zn[wa]\w*|_Zd[la]\w*)$")
 CXX_RUNTIME = re.compile(r"^(__cxa_\w+|_Unwind_\w+|__gxx_personality\w*|__aeabi_unwind_cpp_pr\d|"
                          r"_ZSt\d*__throw\w*|_ZTI\w+|_ZTS\w+|_ZTV\w+)$")
-SOFT_DOUBLE = re.compile(r"^__aeabi_(d\w+|f2d|i2d|ui2d|l2d|ul2d)$")
+# (sqrt: libm's double square root, software on a single-precision FPU; sqrtf is an instruction)
+SOFT_DOUBLE = re.compile(r"^(__aeabi_(d\w+|f2d|i2d|ui2d|l2d|ul2d)|sqrt)$")
 SOFT_DOUBLE_ALLOWED = ("__aeabi_f2d",)
 
 
@@ -171,9 +172,17 @@ def cmd_package(a):
 
 def cmd_image(a):
     t = TARGETS[a.target]
+    scenario = [c for c in (a.scenario_controllers or "").split(",") if c]
+    for c in scenario:  # the main build writes them (tests/targets/CMakeLists.txt, holdfast-validate --target-vectors)
+        vectors = os.path.join(a.scenario_vectors or "", c, "holdfast_scenario_vectors.hpp")
+        if not os.path.exists(vectors):
+            raise SystemExit(f"FAIL image {a.target}: no scenario vectors for {c} ({vectors}). Fix: build the main build's "
+                             f"target holdfast_target_scenario_vectors")
     run([CMAKE, "-S", a.source, "-B", a.build, *cmake_common(t, a.toolchains), f"-DCMAKE_PREFIX_PATH={a.prefix}",
          f"-DHOLDFAST_TARGET={a.target}", f"-DHOLDFAST_TARGET_CONTROLLERS={a.controllers.replace(',', ';')}",
-         f"-DHOLDFAST_TARGET_VECTORS_DIR={a.vectors}"], stdout=subprocess.DEVNULL)
+         f"-DHOLDFAST_TARGET_VECTORS_DIR={a.vectors}",
+         f"-DHOLDFAST_TARGET_SCENARIO_CONTROLLERS={';'.join(scenario)}",
+         f"-DHOLDFAST_TARGET_SCENARIO_VECTORS_DIR={a.scenario_vectors or ''}"], stdout=subprocess.DEVNULL)
     run([CMAKE, "--build", a.build, "-j", JOBS])
 
 
@@ -208,6 +217,10 @@ def parse_output(text):
             info[p[1]] = int(p[2])
         elif p[0] == "#" and p[1] == "controller":
             info["scalar"] = p[4]
+        elif p[0] == "#" and len(p) >= 4 and p[1] == "path":
+            info.setdefault("paths", {})[p[2]] = p[3]
+        elif p[0] == "#" and p[1] == "rows_caps":
+            info["rows_caps"] = {p[i]: int(p[i + 1]) for i in range(2, len(p) - 1, 2)}
     return steps, info
 
 
@@ -294,6 +307,114 @@ def image_command(t, image, plugin):
     return [image]
 
 
+ROWS_SETS = ("rows_hard", "rows_soft", "rows_relaxed", "rows_full_box", "rows_full_rows")
+
+
+def rows_worst_case(steps, info):
+    """A constrained controller's worst case from its measured parts (scenario_steps.cpp, RowsWorstCase):
+    the step with every rows solve stopped at once and the box fallback at both caps (set cap_box), plus,
+    for every rows solve the step can run, (its cap - the iterations cap_box ran) times its most expensive
+    iteration; the relaxed solve (absent from cap_box) with its set-up. An iteration's cost is the difference
+    between the same solve capped at j + 1 and at j. Two figures: the most expensive iteration over the
+    recorded QPs and the full working sets (`bound`, the count at the caps), and over the recorded QPs only
+    (`bound_recorded`). None when the run has no rows measurements."""
+    caps = info.get("rows_caps")
+    # cap_box steps that reached the box fallback at its gradient cap (a hard QP that its first
+    # iteration solves ends the step before the fallback)
+    cap_box = {s["label"]: s for s in steps if s["set"] == "cap_box" and "instructions" in s and caps and
+               s["gradient"] == caps.get("box_gradient")}
+    if not caps or not cap_box:
+        return None
+    runs = {}  # (set, step, solve) -> {cap: (iterations, active, instructions)}
+    for s in steps:
+        if s["set"] in ROWS_SETS and "instructions" in s:
+            k, solve, cap = s["label"].rsplit("_", 2)
+            runs.setdefault((s["set"], k, solve), {})[int(cap)] = (s["newton"], s["gradient"], s["instructions"])
+    for by_cap in runs.values():
+        # The solve at its real cap that ended by itself after I iterations is the solve capped at I.
+        top = max(by_cap)
+        if by_cap[top][0] < top and by_cap[top][0] not in by_cap:
+            by_cap[by_cap[top][0]] = by_cap[top]
+    per_iteration = {}  # (solve, "recorded"|"full") -> {"cost", "active", "where"}
+    for (group, k, solve), by_cap in runs.items():
+        kind = "full" if group.startswith("rows_full") else "recorded"
+        for cap in sorted(by_cap):
+            if cap + 1 not in by_cap:
+                continue
+            (it0, _, c0), (it1, active, c1) = by_cap[cap], by_cap[cap + 1]
+            if it1 <= it0:
+                continue
+            cost = (c1 - c0) / (it1 - it0)
+            best = per_iteration.get((solve, kind))
+            if best is None or cost > best["cost"]:
+                per_iteration[(solve, kind)] = {"cost": cost, "active": active, "where": f"{group} {k} iteration {it1}"}
+    solves = [("hard", caps["hard"])] + [(n, caps[n]) for n in ("soft", "relaxed") if caps.get(n)]
+    result = {"caps": caps, "cap_box_max": max(s["instructions"] for s in cap_box.values()), "per_iteration": {},
+              "solves": [n for n, _ in solves]}
+    for solve, _ in solves:
+        rec = per_iteration.get((solve, "recorded"))
+        full = per_iteration.get((solve, "full"))
+        result["per_iteration"][solve] = {"recorded": rec, "full": full}
+    for figure, kinds in (("bound", ("recorded", "full")), ("bound_recorded", ("recorded",))):
+        costs = {}
+        for solve, _ in solves:
+            found = [per_iteration[(solve, kind)]["cost"] for kind in kinds if (solve, kind) in per_iteration]
+            if found:
+                costs[solve] = max(found)
+        per_step = []
+        for k, box in cap_box.items():
+            base, setup = {}, 0
+            for solve, _ in solves:
+                first = runs.get((f"rows_{solve}", k, solve), {}).get(1)
+                if first is None:
+                    break
+                base[solve] = first[0]  # iterations of the solve capped at 1 (the slacks' initial bounds too)
+                if solve == "relaxed":  # never in cap_box: its set-up and first iterations as measured
+                    setup = first[2]
+            else:
+                per_step.append({"step": k, "cap_box": box["instructions"], "base": base, "relaxed_setup": setup})
+        if len(costs) < len(solves) or not per_step:
+            result[figure] = None
+            continue
+        worst = None
+        for e in per_step:
+            parts = {"cap_box": e["cap_box"]}
+            for solve, cap in solves:
+                parts[solve] = round(max(cap - e["base"][solve], 0) * costs[solve] + (e["relaxed_setup"] if solve == "relaxed" else 0))
+            total = sum(parts.values())
+            if worst is None or total > worst["instructions"]:
+                worst = {"instructions": total, "step": e["step"], "parts": parts}
+        worst["costs"] = {solve: round(c) for solve, c in costs.items()}
+        worst["per_step"] = per_step
+        result[figure] = worst
+    return result
+
+
+def rows_summary_lines(rows, t, sample_time):
+    """Text lines of rows_worst_case() for the logs."""
+    lines = []
+    c = rows["caps"]
+    lines.append(f"  constrained worst case: caps hard {c['hard']}" + "".join(f", {n} {c[n]}" for n in ("soft", "relaxed") if c.get(n)) +
+                 f", box {c.get('box_newton')} Newton / {c.get('box_gradient')} gradient; cap_box (rows stopped at once, box fallback "
+                 f"at its caps) max {rows['cap_box_max']}")
+    for solve, d in rows["per_iteration"].items():
+        text = []
+        for kind in ("recorded", "full"):
+            if d[kind]:
+                text.append(f"{kind} {d[kind]['cost']:.0f} (active {d[kind]['active']}, {d[kind]['where']})")
+        lines.append(f"  {solve} rows solve: most expensive iteration " + "; ".join(text))
+    for figure, title in (("bound", "at the caps"), ("bound_recorded", "at the caps, iterations as the recorded QPs'")):
+        b = rows.get(figure)
+        if not b:
+            continue
+        line = f"  {title}: {b['instructions']} instructions (step {b['step']}: " + ", ".join(f"{k} {v}" for k, v in b["parts"].items()) + ")"
+        if t.clock_mhz:
+            lo, hi = (b["instructions"] * x / (t.clock_mhz * 1e6) for x in t.cpi)
+            line += f" = {lo * 1e3:.3g}-{hi * 1e3:.3g} ms = {100 * lo / sample_time:.3g}-{100 * hi / sample_time:.3g} % of the sample time"
+        lines.append(line)
+    return lines
+
+
 def first_line(cmd):
     try:
         return subprocess.run(cmd, capture_output=True, text=True).stdout.splitlines()[0].strip()
@@ -303,7 +424,7 @@ def first_line(cmd):
 
 def cmd_run(a):
     t = TARGETS[a.target]
-    image = os.path.join(a.images, f"target_test_{a.controller}")
+    image = os.path.join(a.images, f"{a.image}_{a.controller}")
     os.makedirs(a.results, exist_ok=True)
     stem = os.path.join(a.results, f"{a.target}_{a.controller}")
     counts_file = stem + ".icount"
@@ -387,6 +508,15 @@ def cmd_run(a):
         ci = glob.glob(os.path.join(a.package_build, "generated", a.controller, "**", "*.ci"), recursive=True)
         # The entry a firmware calls: Step(), and StepWithReadings() for a controller with an estimator.
         result["static_stack"] = static_stack(ci, rf"holdfast::generated::{a.controller}::(Step|StepWithReadings)\(")
+    rows = rows_worst_case(steps, info)
+    if rows:
+        result["rows"] = rows
+        for line in rows_summary_lines(rows, t, SAMPLE_TIME):
+            log(line)
+    if t.qemu and "rows_caps" in info and not (rows and rows.get("bound")):
+        log(f"FAIL {a.target} {a.controller}: a constrained controller without its worst case at the caps (no cap_box step "
+            f"at the box caps, or a rows solve without its iteration costs)")
+        ok = False
     result["ok"] = ok
     write_result(a.results, f"{a.target}_{a.controller}", result)
     counted = [s["instructions"] for s in steps if "instructions" in s]
@@ -497,7 +627,8 @@ def cmd_symbols(a):
     checks = []  # (path, what)
     for lib in sorted(glob.glob(os.path.join(a.prefix, "lib*", "**", "*.a"), recursive=True)):
         checks.append((lib, "controller library (all symbols)"))
-    for image in sorted(glob.glob(os.path.join(a.images, "target_test_*")) + glob.glob(os.path.join(a.images, "footprint_*"))):
+    for image in sorted(glob.glob(os.path.join(a.images, "target_test_*")) + glob.glob(os.path.join(a.images, "scenario_steps_*")) +
+                        glob.glob(os.path.join(a.images, "footprint_*"))):
         if os.path.splitext(image)[1]:
             continue
         if t.bare_metal:
@@ -642,7 +773,9 @@ def source_state():
                                 check=True).stdout.strip()
         dirty = subprocess.run(git + ["status", "--porcelain", "--", "runtime", "generated/koch2017",
                                       "generated/koch2017_float", "generated/koch2017_estimator",
-                                      "generated/koch2017_estimator_float", "tests/targets", "cmake"],
+                                      "generated/koch2017_estimator_float", "generated/koch2017_pitch_envelope",
+                                      "generated/koch2017_depth_ceiling", "generated/koch2017_pitch_envelope_float",
+                                      "tests/targets", "cmake"],
                                capture_output=True, text=True, check=True).stdout.split("\n")
     except (OSError, subprocess.CalledProcessError):
         return None
@@ -781,6 +914,7 @@ def cmd_count(a):
         log(f"  footprint image: flash {fp['flash']} B (controller data {fp['problem_data']} B), RAM {fp['ram']} B "
             f"(workspace {info.get('workspace_bytes')} B); stack per step {info.get('step_stack_bytes')} B")
     for group, title in (("scenario", "in order, warm start"), ("cap", "every solve at both iteration caps"),
+                         ("cap_box", "constrained: every rows solve stopped at once, the box fallback at both caps"),
                          ("cap_estimated", "StepWithReadings, worst-case readings, every solve at both caps"),
                          ("estimator", "the estimator alone (update + predict), worst-case readings")):
         counted = [s_["instructions"] for s_ in steps if s_["set"] == group and "instructions" in s_]
@@ -796,6 +930,11 @@ def cmd_count(a):
                      f"of the {a.sample_time} s sample time")
             result[group]["max_percent_of_sample"] = [100 * lo / a.sample_time, 100 * hi / a.sample_time]
         log(line)
+    rows = rows_worst_case(steps, info) if t.qemu else None
+    if rows:
+        result["rows"] = rows
+        for line in rows_summary_lines(rows, t, a.sample_time):
+            log(line)
     if "estimator" in result and ("cap" in result or "cap_estimated" in result):
         # The step's and the estimator's worst cases fall on different calls: budget their sum.
         bound = max(result[g]["max"] for g in ("cap", "cap_estimated") if g in result) + result["estimator"]["max"]
@@ -831,6 +970,8 @@ def main():
     p.add_argument("--prefix", required=True)
     p.add_argument("--controllers", required=True)
     p.add_argument("--vectors", required=True)
+    p.add_argument("--scenario-controllers", default="", help="controllers stepped on a recorded run (scenario_steps.cpp)")
+    p.add_argument("--scenario-vectors", help="folder of <controller>/holdfast_scenario_vectors.hpp")
     p = sub.add_parser("run")
     p.add_argument("--target", required=True, choices=TARGETS)
     p.add_argument("--controller", required=True)
@@ -839,6 +980,8 @@ def main():
     p.add_argument("--results", required=True)
     p.add_argument("--reference")
     p.add_argument("--package-build")
+    p.add_argument("--image", default="target_test", choices=("target_test", "scenario_steps"),
+                   help="target_test (the QP test vectors) or scenario_steps (a controller's recorded run: constrained controllers)")
     p.add_argument("--timeout", type=int, default=300)
     p = sub.add_parser("symbols")
     p.add_argument("--target", required=True, choices=TARGETS)
@@ -873,7 +1016,7 @@ def main():
     p.add_argument("--tools", nargs="*", default=[])
     a = ap.parse_args()
     sys.dont_write_bytecode = True  # no __pycache__ in the source tree (report.py is imported)
-    for key in ("source", "toolchains", "build", "prefix", "vectors", "images", "plugin", "results", "reference",
+    for key in ("source", "toolchains", "build", "prefix", "vectors", "scenario_vectors", "images", "plugin", "results", "reference",
                 "package_build", "out", "expected", "controller_dir", "work"):
         if getattr(a, key, None):
             setattr(a, key, os.path.abspath(getattr(a, key)))

@@ -4,12 +4,18 @@
 #
 #   -DHOLDFAST_TARGET=host|m7|m4|armhf|aarch64   -DHOLDFAST_TARGET_CONTROLLERS=koch2017;…
 #   -DHOLDFAST_TARGET_VECTORS_DIR=<folder of holdfast_target_vectors.hpp>
+#   -DHOLDFAST_TARGET_SCENARIO_CONTROLLERS=koch2017_pitch_envelope;…   (stepped on a recorded run instead:
+#   -DHOLDFAST_TARGET_SCENARIO_VECTORS_DIR=<folder of <controller>/holdfast_scenario_vectors.hpp>   constrained controllers)
 cmake_minimum_required(VERSION 3.25)
 project(holdfast_target_images LANGUAGES C CXX)
 
 set(HOLDFAST_TARGET "host" CACHE STRING "Target name (targets.py)")
 set(HOLDFAST_TARGET_CONTROLLERS "koch2017" CACHE STRING "Controllers to build images for")
 set(HOLDFAST_TARGET_VECTORS_DIR "" CACHE PATH "Folder of holdfast_target_vectors.hpp")
+# Installed controllers stepped on the steps of one of their own runs (scenario_steps.cpp) instead of
+# the QP test vectors: the constrained ones, whose solution the box-only vectors do not give.
+set(HOLDFAST_TARGET_SCENARIO_CONTROLLERS "" CACHE STRING "Installed controllers with a scenario_steps image")
+set(HOLDFAST_TARGET_SCENARIO_VECTORS_DIR "" CACHE PATH "Folder of <controller>/holdfast_scenario_vectors.hpp")
 # Any controller (targets.py count): its generated folder and the steps of one of its runs
 # (holdfast-validate --target-vectors), instead of the installed controllers and the QP vectors.
 set(HOLDFAST_TARGET_CONTROLLER_DIR "" CACHE PATH "A generated controller's folder (holdfast-generate --out)")
@@ -43,7 +49,13 @@ else()
   if(NOT EXISTS ${HOLDFAST_TARGET_VECTORS_DIR}/holdfast_target_vectors.hpp)
     message(FATAL_ERROR "HOLDFAST_TARGET_VECTORS_DIR: no holdfast_target_vectors.hpp in '${HOLDFAST_TARGET_VECTORS_DIR}'")
   endif()
-  find_package(holdfast 0.1 REQUIRED COMPONENTS ${HOLDFAST_TARGET_CONTROLLERS})
+  foreach(controller ${HOLDFAST_TARGET_SCENARIO_CONTROLLERS})
+    if(NOT EXISTS ${HOLDFAST_TARGET_SCENARIO_VECTORS_DIR}/${controller}/holdfast_scenario_vectors.hpp)
+      message(FATAL_ERROR "HOLDFAST_TARGET_SCENARIO_VECTORS_DIR: no ${controller}/holdfast_scenario_vectors.hpp in "
+                          "'${HOLDFAST_TARGET_SCENARIO_VECTORS_DIR}'")
+    endif()
+  endforeach()
+  find_package(holdfast 0.1 REQUIRED COMPONENTS ${HOLDFAST_TARGET_CONTROLLERS} ${HOLDFAST_TARGET_SCENARIO_CONTROLLERS})
 endif()
 
 set(src ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -88,6 +100,24 @@ foreach(controller ${HOLDFAST_TARGET_CONTROLLERS})
     holdfast_target_image(footprint_${controller} ${src}/footprint.cpp ${controller})
   endif()
 endforeach()
+
+# Installed controllers on their recorded runs (scenario_steps.cpp, its vectors under their name).
+if(NOT HOLDFAST_TARGET_CONTROLLER_DIR)
+  foreach(controller ${HOLDFAST_TARGET_SCENARIO_CONTROLLERS})
+    holdfast_target_image(scenario_steps_${controller} ${src}/scenario_steps.cpp ${controller})
+    target_include_directories(scenario_steps_${controller} PRIVATE ${HOLDFAST_TARGET_SCENARIO_VECTORS_DIR}/${controller})
+    target_compile_definitions(scenario_steps_${controller} PRIVATE HOLDFAST_DESCRIPTOR=holdfast::generated::${controller}::Descriptor)
+    if(bare_metal)
+      holdfast_target_image(footprint_${controller} ${src}/footprint.cpp ${controller})
+      # newlib's libm: a float controller's rows solver computes its certificate in double
+      # (SolveRowsQp: std::sqrt of a double), which a single-precision FPU (Cortex-M4F) runs in
+      # software through libm's sqrt. Linked so that the image runs and is counted; the symbol
+      # check (targets_symbols_<t>) flags the double helpers in the controller library.
+      target_link_libraries(scenario_steps_${controller} PRIVATE m)
+      target_link_libraries(footprint_${controller} PRIVATE m)
+    endif()
+  endforeach()
+endif()
 
 if(HOLDFAST_TARGET_CONTROLLER_DIR)
   # scenario_steps.cpp includes holdfast_scenario_vectors.hpp: the vectors file under that name.

@@ -709,15 +709,12 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
     // within √tolerance (relative). A larger violation is an infeasible set the dual steps did
     // not prove so (multipliers diverging, the iterate clamped to the box: found by the fuzz
     // driver, a vehicle rising too fast to stop below a hard ceiling reported solved-inaccurate).
-    // The violation is a distance in U [input units], measured against the box's size.
-    const double box_size = 1.0 + static_cast<double>(w.lower.cwiseAbs().cwiseMax(w.upper.cwiseAbs()).maxCoeff());
-    const double accepted_violation = std::sqrt(static_cast<double>(rows_settings.feasibility_tolerance)) * box_size;
     // With hard rows, a solved-inaccurate solve goes on to the least-violation plan, which tells
     // whether the hard rows could be met (a fuzz finding: infeasible rows reported solved).
     const bool has_hard_rows = Ns == 0 || Ns > p.num_soft_slacks;
     const auto acceptable = [&](const RowsQpInfo& r) {
       return r.status == SolveStatus::kConverged ||
-             (r.status == SolveStatus::kSolvedInaccurate && r.violation <= accepted_violation);
+             (r.status == SolveStatus::kSolvedInaccurate && r.nearly_feasible);
     };
     const auto solved = [&](const RowsQpInfo& r) {
       return r.status == SolveStatus::kConverged || (!has_hard_rows && acceptable(r));

@@ -94,6 +94,10 @@ struct RowsQpInfo {
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
   bool limited{false};     ///< stopped by RowsQpSettings::row_multiplier_limit
+  /// No row violated at the returned point by more than √feasibility_tolerance times the box's
+  /// size (1 + max |lb|, |ub|), as a distance: a solved-inaccurate result a controller may use
+  /// (computed in Scalar, so a float caller needs no double arithmetic).
+  bool nearly_feasible{false};
   /// Error bound ‖U − U*_δ‖₂ [input units], U*_δ the optimum with each row relaxed by its own
   /// violation at U, at most `violation` (U*_δ = U* when U violates no row): from the stationarity
   /// residual v = HU + f − N_A u and the complementarity Σ u_i s_i, ‖v‖/μ + sqrt(2 Σ u_i s_i / μ + ‖v‖²/μ²) (docs/solver.md §9a);
@@ -492,7 +496,9 @@ template <typename Scalar, int Nz, int Nc>
   // The certificate: v = H U + f − Σ u_k n_k (into step), and Σ u_k s_k with s_k the slack of the
   // active constraint k at U in the problem whose rows are each relaxed by their own violation at
   // U (so s_k = max(nᵀU − b, 0); U is feasible for that problem).
-  double bound = std::numeric_limits<double>::infinity();
+  // In Scalar (a float controller on a single-precision FPU does no double arithmetic: the
+  // Cortex-M4 symbol check), widened once at the end.
+  Scalar bound = kInfinity;
   if (status != SolveStatus::kInfeasible) {
     const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> h(data.hessian);
     const Eigen::Map<const Eigen::Matrix<Scalar, Nz, 1>> u(solution);
@@ -512,12 +518,19 @@ template <typename Scalar, int Nz, int Nc>
       const Scalar slack = cons.Value(c, solution, w.row_value) - cons.Bound(c);
       complementarity += uk * (slack > Scalar(0) ? slack : Scalar(0));
     }
-    const double mu = static_cast<double>(data.min_eigenvalue);
-    const double residual = static_cast<double>(w.step.norm()) / mu;
-    bound = residual + std::sqrt(2.0 * static_cast<double>(complementarity) / mu + residual * residual);
-    if (!(bound < std::numeric_limits<double>::infinity())) bound = std::numeric_limits<double>::infinity();
+    const Scalar mu = data.min_eigenvalue;
+    const Scalar residual = w.step.norm() / mu;
+    bound = residual + std::sqrt(Scalar(2) * complementarity / mu + residual * residual);
+    if (!(bound < kInfinity)) bound = kInfinity;
   }
-  info.optimality = bound;
+  info.optimality = static_cast<double>(bound);
+  // Nearly feasible: no row violated by more than √tolerance of the box's size, as a distance.
+  Scalar box_size = Scalar(1);
+  for (int i = 0; i < Nz; ++i) {
+    box_size = abs(lower[i]) > box_size ? abs(lower[i]) : box_size;
+    box_size = abs(upper[i]) > box_size ? abs(upper[i]) : box_size;
+  }
+  info.nearly_feasible = violation <= std::sqrt(settings.feasibility_tolerance) * box_size;
   info.status = status == SolveStatus::kConverged && relative_violation > settings.feasibility_tolerance ? SolveStatus::kSolvedInaccurate : status;
   info.iterations = iterations;
   info.active = w.num_active;
