@@ -705,12 +705,11 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
                                                   w.row_upper_now.data(), rows_settings, *hard_solver, w.solution.data());
     int iterations = rows.iterations;
     bool relaxed = false;  // the least-violation plan of infeasible hard rows
-    // Solved: converged, or solved-inaccurate with the rows' violation at the returned point
-    // within √tolerance (relative). A larger violation is an infeasible set the dual steps did
-    // not prove so (multipliers diverging, the iterate clamped to the box: found by the fuzz
-    // driver, a vehicle rising too fast to stop below a hard ceiling reported solved-inaccurate).
-    // With hard rows, a solved-inaccurate solve goes on to the least-violation plan, which tells
-    // whether the hard rows could be met (a fuzz finding: infeasible rows reported solved).
+    // Solved: converged; without hard rows also solved-inaccurate when nearly feasible (no row
+    // violated beyond √tolerance of the box, RowsQpInfo::nearly_feasible). With hard rows a
+    // solved-inaccurate solve goes on to the least-violation plan, which tells whether they could
+    // be met (a fuzz finding: a vehicle rising too fast to stop below a hard ceiling, multipliers
+    // diverging, was reported solved).
     const bool has_hard_rows = Ns == 0 || Ns > p.num_soft_slacks;
     const auto acceptable = [&](const RowsQpInfo& r) {
       return r.status == SolveStatus::kConverged ||
@@ -725,6 +724,12 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
       // free, priced high: the plan of least violation). Slacks start at 0 (decoupled_tail).
       constexpr int Nzs = Nz + Ns;
       bool soft_ran = false;
+      // The largest slack of [from, to) in the soft solution.
+      const auto largest_slack = [&](int from, int to) {
+        Scalar largest = Scalar(0);
+        for (int k = from; k < to; ++k) largest = w.soft_solution(Nz + k) > largest ? w.soft_solution(Nz + k) : largest;
+        return largest;
+      };
       const auto soft_solve = [&](bool relax) {
         w.soft_linear.template head<Nz>() = w.linear;
         w.soft_lower.template head<Nz>() = w.lower;
@@ -761,17 +766,13 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
         done = acceptable(rows);
         // The least-violation plan; a hard row's slack above the rounding level says the hard
         // rows could not all be met (else the relaxed solve found them feasible after all).
-        if (done) {
-          Scalar largest_hard = Scalar(0);
-          for (int k = p.num_soft_slacks; k < Ns; ++k) largest_hard = w.soft_solution(Nz + k) > largest_hard ? w.soft_solution(Nz + k) : largest_hard;
-          relaxed = largest_hard > rows_settings.feasibility_tolerance * (Scalar(1) + w.soft_solution.template head<Nz>().template lpNorm<Eigen::Infinity>());
-        }
+        relaxed = done && largest_slack(p.num_soft_slacks, Ns) >
+                              rows_settings.feasibility_tolerance *
+                                  (Scalar(1) + w.soft_solution.template head<Nz>().template lpNorm<Eigen::Infinity>());
       }
       if (done && soft_ran) {
         w.solution = w.soft_solution.template head<Nz>();
-        Scalar largest = Scalar(0);
-        for (int k = 0; k < p.num_soft_slacks; ++k) largest = w.soft_solution(Nz + k) > largest ? w.soft_solution(Nz + k) : largest;
-        info.largest_slack = static_cast<double>(largest);
+        info.largest_slack = static_cast<double>(largest_slack(0, p.num_soft_slacks));
       }
     }
     if (done) {
