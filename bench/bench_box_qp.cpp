@@ -26,6 +26,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -193,7 +194,8 @@ void SolveRowsStored(benchmark::State& state, const holdfast::test::RowsQpFile* 
   const holdfast::qp_data::QpOffline offline = holdfast::qp_data::ComputeOffline(file->hessian);  // M, μ of this H (not timed)
   const Eigen::Matrix<double, Nc, 60, Eigen::RowMajor> g = file->rows;
   const Eigen::Matrix<double, 60, Nc> mg = offline.inverse_hessian * g.transpose();
-  const RowsQpData<double, 60, Nc> data{offline.hessian.data(), offline.inverse_hessian.data(), g.data(), mg.data(),
+  const Eigen::Matrix<double, Nc, Nc> gram = g * mg;
+  const RowsQpData<double, 60, Nc> data{offline.hessian.data(), offline.inverse_hessian.data(), g.data(), mg.data(), gram.data(),
                                         offline.min_eigenvalue};
   const RowsQpSettings<double> settings;
   auto workspace = std::make_unique<RowsQpWorkspace<double, 60, Nc>>();
@@ -212,7 +214,7 @@ void SolveRowsStored(benchmark::State& state, const holdfast::test::RowsQpFile* 
 }
 
 void SolveRowsNoRows(benchmark::State& state, const QpInstance* qp) {
-  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().offline.inverse_hessian.data(), nullptr, nullptr,
+  const RowsQpData<double, 60, 0> data{Ctx().offline.hessian.data(), Ctx().offline.inverse_hessian.data(), nullptr, nullptr, nullptr,
                                        Ctx().offline.min_eigenvalue};
   const RowsQpSettings<double> settings;
   auto workspace = std::make_unique<RowsQpWorkspace<double, 60, 0>>();
@@ -432,34 +434,48 @@ void PrintSummary() {
     }
   }
   {
-    // Constrained instances against the box stress instances with as many active constraints
-    // (issue 17: constrained median <= 2x the box-only median at the same active-set size).
-    std::vector<double> rows_times, rows_active, box_times, box_active;
+    // Constrained instances against the box solver at the same active-set size (issue 17:
+    // constrained median <= 2x the box-only median at the same active-set size). The box stress
+    // instances (the thesis H, n = 60, 1-47 active bounds) give the box solve's cost as a function
+    // of its active count; each constrained instance is compared with that cost at its own count
+    // (linear between the two box instances around it), and the median and largest of those
+    // ratios are printed, with the plain medians over the overlapping range.
+    std::vector<std::pair<double, double>> box;  // (active, us), sorted by active
+    std::vector<double> rows_times, rows_active, ratios, matched;
     for (const auto& [key, row] : rows) {
       const auto it = row.counters.find("active");
       if (it == row.counters.end()) continue;
+      if (row.group == "solve" && row.mode == "cold" && row.set == "stress") box.emplace_back(it->second, row.time_us);
       if (row.group == "rows" && row.set == "constrained") {
         rows_times.push_back(row.time_us);
         rows_active.push_back(it->second);
       }
     }
-    if (!rows_active.empty()) {
-      const double low = *std::min_element(rows_active.begin(), rows_active.end());
-      const double high = *std::max_element(rows_active.begin(), rows_active.end());
-      for (const auto& [key, row] : rows) {
-        const auto it = row.counters.find("active");
-        if (row.group == "solve" && row.mode == "cold" && row.set == "stress" && it != row.counters.end() && it->second >= low &&
-            it->second <= high) {
-          box_times.push_back(row.time_us);
-          box_active.push_back(it->second);
+    std::sort(box.begin(), box.end());
+    const auto box_at = [&](double active) {
+      if (active <= box.front().first) return box.front().second;
+      for (std::size_t k = 1; k < box.size(); ++k) {
+        if (active <= box[k].first) {
+          const auto& [a0, t0] = box[k - 1];
+          const auto& [a1, t1] = box[k];
+          return a1 == a0 ? std::max(t0, t1) : t0 + (t1 - t0) * (active - a0) / (a1 - a0);
         }
       }
+      return box.back().second;
+    };
+    if (!rows_active.empty() && box.size() >= 2) {
+      for (std::size_t k = 0; k < rows_times.size(); ++k) {
+        matched.push_back(box_at(rows_active[k]));
+        ratios.push_back(rows_times[k] / matched.back());
+      }
+      const double low = *std::min_element(rows_active.begin(), rows_active.end());
+      const double high = *std::max_element(rows_active.begin(), rows_active.end());
       std::printf("constrained (rows, %zu instances, %.0f-%.0f active, median %.0f): median %.3f us (%.1f mv), max %.3f us (%.1f mv); "
-                  "box stress cold with %.0f-%.0f active (%zu instances, median %.0f): median %.3f us (%.1f mv), max %.3f us; ratio of "
-                  "medians %.2f\n",
+                  "box stress cold at the same active counts (interpolated over %zu instances, %.0f-%.0f active): median %.3f us "
+                  "(%.1f mv); ratio per instance: median %.2f, max %.2f\n",
                   rows_times.size(), low, high, Median(rows_active), Median(rows_times), Median(rows_times) / unit, Max(rows_times),
-                  Max(rows_times) / unit, low, high, box_times.size(), Median(box_active), Median(box_times), Median(box_times) / unit,
-                  Max(box_times), Median(rows_times) / Median(box_times));
+                  Max(rows_times) / unit, box.size(), box.front().first, box.back().first, Median(matched), Median(matched) / unit,
+                  Median(ratios), Max(ratios));
     }
   }
   for (const char* key : {"caps/default_caps", "caps/newton_disabled"}) {

@@ -49,7 +49,7 @@ using Workspace = Problem::Workspace;          ///< caller-owned, one per contro
 /// Bytes of one Workspace: place it in static memory (.bss) on a microcontroller, not on the stack.
 /// Its layout does not depend on Eigen's vectorisation flags; this check catches a build
 /// whose runtime headers differ from the ones the controller was generated for.
-inline constexpr std::size_t kWorkspaceBytes = 227712;
+inline constexpr std::size_t kWorkspaceBytes = 239680;
 static_assert(sizeof(Workspace) == kWorkspaceBytes, "koch2017_pitch_envelope: Workspace layout differs from the generated one: regenerate the controller with this holdfast runtime");
 
 /// The constant problem data (maps, Hessian, bounds, solver settings).

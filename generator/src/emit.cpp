@@ -56,6 +56,8 @@ class Emitter {
     Array(out, "kRowMatrix", g, "Constraint rows G: row_lower <= G U + o(z) <= row_upper, every row hard (constraints.hpp).");
     Array(out, "kRowInverseHessian", (qp.hessian_inverse * g.transpose()).transpose(),
           "H⁻¹ Gᵀ, column-major (one row of this array per row of G).");
+    const Eigen::MatrixXd gram = g * qp.hessian_inverse * g.transpose();
+    Array(out, "kRowGram", (0.5 * (gram + gram.transpose())).eval(), "G H⁻¹ Gᵀ (symmetric): the rows' Gram matrix in the metric of H⁻¹.");
     Array(out, "kRowParameterMap", rows.parameter_map, "o(z) = row_offset + this z, z = [x − x_p; x_ref − x_p; vec(preview); d̂].");
     Array(out, "kRowOffset", rows.offset.transpose(), "row_offset: c_x'(x_p + D_k) + c_u' F_trim.");
     BoundArray(out, "kRowLower", rows.lower, "Row lower bounds (-kInfinity: none) [row units].");
@@ -74,6 +76,8 @@ class Emitter {
       Array(out, "kSoftRowMatrix", rows.matrix, "G_s = [G, ±E] over [U; s]: +1 on a soft row's lower side, −1 on its upper side.");
       Array(out, "kSoftRowInverseHessian", (m * rows.matrix.transpose()).transpose(),
             "M_s G_sᵀ, column-major (one row of this array per row), M_s = blkdiag(H⁻¹, 1/q).");
+      const Eigen::MatrixXd soft_gram = rows.matrix * m * rows.matrix.transpose();
+      Array(out, "kSoftRowGram", (0.5 * (soft_gram + soft_gram.transpose())).eval(), "G_s M_s G_sᵀ (symmetric).");
       Array(out, "kSoftHessian", h, "H_s = blkdiag(H, q): the soft QP's Hessian over [U; s] (q: the slacks' quadratic price).");
       Array(out, "kSoftHessianInverse", m, "M_s = H_s⁻¹ = blkdiag(H⁻¹, 1/q).");
     }
@@ -490,7 +494,7 @@ class Emitter {
     out += fmt::format("  p.max_gradient_iterations = {};\n", g_.spec.max_gradient_iterations);
     out += fmt::format("  p.tolerance = {};  // bound on |U − U*|₂ [input units]\n", Number(g_.spec.tolerance));
     if (g_.constraints) {
-      out += "  p.row_matrix = kRowMatrix;\n  p.row_inverse_hessian = kRowInverseHessian;\n";
+      out += "  p.row_matrix = kRowMatrix;\n  p.row_inverse_hessian = kRowInverseHessian;\n  p.row_gram = kRowGram;\n";
       out += "  p.row_parameter_map = kRowParameterMap;\n  p.row_offset = kRowOffset;\n";
       out += "  p.row_lower = kRowLower;\n  p.row_upper = kRowUpper;\n  p.row_norm1 = kRowNorm1;\n";
       if (g_.constraints->num_slacks > 0) {
@@ -498,6 +502,7 @@ class Emitter {
         out += fmt::format("  p.num_soft_slacks = {};  // the rest are hard rows' (least violation when infeasible)\n",
                            g_.constraints->num_soft_slacks);
         out += "  p.soft_row_matrix = kSoftRowMatrix;\n  p.soft_row_inverse_hessian = kSoftRowInverseHessian;\n";
+        out += "  p.soft_row_gram = kSoftRowGram;\n";
         out += "  p.soft_hessian = kSoftHessian;\n  p.soft_hessian_inverse = kSoftHessianInverse;\n";
         out += fmt::format("  p.soft_eigenvalue_min = {};  // ≤ λ_min(H_s) (the rows solver's certificate estimate)\n",
                            Number(RowEigenvalueMin()));

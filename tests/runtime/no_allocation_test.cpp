@@ -204,6 +204,9 @@ void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g_double(kRows, 60);
   for (int k = 0; k < kRows * 60; ++k) g_double.data()[k] = normal(rng);
   const Eigen::MatrixXd mg_double = m * g_double.transpose();
+  const Eigen::MatrixXd gram_double = g_double * mg_double;
+  std::vector<Scalar> gram(kRows * kRows);
+  for (int k = 0; k < kRows * kRows; ++k) gram[static_cast<size_t>(k)] = static_cast<Scalar>(gram_double.data()[k]);
   std::vector<Scalar> h(60 * 60), mv(60 * 60), g(kRows * 60), mg(kRows * 60), row_lower(kRows), row_upper(kRows), f(60), lb(60),
       ub(60), u(60);
   for (int k = 0; k < 60 * 60; ++k) {
@@ -225,7 +228,7 @@ void CheckRowsNoAllocation(const qp_data::QpInstance& qp) {
   }
   auto workspace = std::make_unique<RowsQpWorkspace<Scalar, 60, kRows>>();
   const double mu = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(qp.hessian, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-  const RowsQpData<Scalar, 60, kRows> data{h.data(), mv.data(), g.data(), mg.data(), static_cast<Scalar>(0.99 * mu)};
+  const RowsQpData<Scalar, 60, kRows> data{h.data(), mv.data(), g.data(), mg.data(), gram.data(), static_cast<Scalar>(0.99 * mu)};
   const RowsQpSettings<Scalar> settings;
   const long before = g_allocations.load();
   const RowsQpInfo info = SolveRowsQp<Scalar, 60, kRows>(data, f.data(), lb.data(), ub.data(), row_lower.data(), row_upper.data(),

@@ -29,7 +29,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// One instance in host form, with everything SolveRowsQp and the reference need.
 struct RowsInstance {
-  Eigen::MatrixXd hessian, inverse_hessian, inverse_hessian_rows;  // H, M = H⁻¹, M Gᵀ (column-major)
+  Eigen::MatrixXd hessian, inverse_hessian, inverse_hessian_rows, row_gram;  // H, M = H⁻¹, M Gᵀ, G M Gᵀ (column-major)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows;  // G
   Eigen::VectorXd linear, lower, upper, row_lower, row_upper;
   double min_eigenvalue = 0;
@@ -41,8 +41,12 @@ struct RowsInstance {
     inverse_hessian = (0.5 * (inverse_hessian + inverse_hessian.transpose())).eval();
     min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hessian, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() * (1 - 1e-9);
   }
-  /// M Gᵀ, once the rows are set.
-  void RowMaps() { inverse_hessian_rows = inverse_hessian * rows.transpose(); }
+  /// M Gᵀ and G M Gᵀ, once the rows are set.
+  void RowMaps() {
+    inverse_hessian_rows = inverse_hessian * rows.transpose();
+    row_gram = rows * inverse_hessian_rows;
+    row_gram = (0.5 * (row_gram + row_gram.transpose())).eval();
+  }
   /// The reference's A x ≤ b: the box and every finite row bound.
   test::InteriorPointResult Reference() const {
     const int n = static_cast<int>(hessian.rows());
@@ -80,7 +84,8 @@ RowsQpInfo Solve(const RowsInstance& p, Eigen::VectorXd& u, const RowsQpSettings
   RowsInstance q = p;
   if (Nc > 0) q.RowMaps();
   const RowsQpData<double, Nz, Nc> data{q.hessian.data(), q.inverse_hessian.data(), Nc > 0 ? q.rows.data() : nullptr,
-                                        Nc > 0 ? q.inverse_hessian_rows.data() : nullptr, q.min_eigenvalue};
+                                        Nc > 0 ? q.inverse_hessian_rows.data() : nullptr, Nc > 0 ? q.row_gram.data() : nullptr,
+                                        q.min_eigenvalue};
   u.resize(Nz);
   return SolveRowsQp<double, Nz, Nc>(data, q.linear.data(), q.lower.data(), q.upper.data(), q.row_lower.data(),
                                      q.row_upper.data(), settings, *w, u.data());
@@ -351,13 +356,14 @@ TEST_CASE("SolveRowsQp: nearly parallel independent rows, and fixed variables at
       if (d >= 1e-4) {  // float: the same instance, to float accuracy
         RowsInstance q = p;
         q.RowMaps();
-        const Eigen::MatrixXf h = q.hessian.cast<float>(), m = q.inverse_hessian.cast<float>(), mg = q.inverse_hessian_rows.cast<float>();
+        const Eigen::MatrixXf h = q.hessian.cast<float>(), m = q.inverse_hessian.cast<float>(), mg = q.inverse_hessian_rows.cast<float>(),
+                              gram = q.row_gram.cast<float>();
         const Eigen::Matrix<float, 2, 2, Eigen::RowMajor> g = q.rows.cast<float>();
         const Eigen::Vector2f f = q.linear.cast<float>(), lb = q.lower.cast<float>(), ub = q.upper.cast<float>();
         const Eigen::Vector2f rl = q.row_lower.cast<float>(), ru = q.row_upper.cast<float>();
         auto w = std::make_unique<RowsQpWorkspace<float, 2, 2>>();
         Eigen::Vector2f uf;
-        const RowsQpInfo fi = SolveRowsQp<float, 2, 2>({h.data(), m.data(), g.data(), mg.data(), 0.999f}, f.data(), lb.data(), ub.data(),
+        const RowsQpInfo fi = SolveRowsQp<float, 2, 2>({h.data(), m.data(), g.data(), mg.data(), gram.data(), 0.999f}, f.data(), lb.data(), ub.data(),
                                                       rl.data(), ru.data(), RowsQpSettings<float>{}, *w, uf.data());
         CHECK(fi.status == SolveStatus::kConverged);
         CHECK(std::abs(uf(1) + 5.0f) <= 1e-3f / static_cast<float>(d));
@@ -373,11 +379,12 @@ TEST_CASE("SolveRowsQp: nearly parallel independent rows, and fixed variables at
     const float m[4] = {static_cast<float>(md(0, 0)), static_cast<float>(md(1, 0)), static_cast<float>(md(0, 1)), static_cast<float>(md(1, 1))};
     const float g[2] = {-2.0f, 1.0f};
     const float mg[2] = {m[0] * g[0] + m[2] * g[1], m[1] * g[0] + m[3] * g[1]};
+    const float gram[1] = {g[0] * mg[0] + g[1] * mg[1]};
     const float f[2] = {2.0f, 1.0f}, lb[2] = {-1.0f, -1.0f}, ub[2] = {-1.0f, 1.0f}, rl[1] = {1.0f}, ru[1] = {1.0f};
     const double mu = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hd, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
     auto w = std::make_unique<RowsQpWorkspace<float, 2, 1>>();
     float u[2];
-    const RowsQpInfo info = SolveRowsQp<float, 2, 1>({h, m, g, mg, static_cast<float>(0.99 * mu)}, f, lb, ub, rl, ru, RowsQpSettings<float>{}, *w, u);
+    const RowsQpInfo info = SolveRowsQp<float, 2, 1>({h, m, g, mg, gram, static_cast<float>(0.99 * mu)}, f, lb, ub, rl, ru, RowsQpSettings<float>{}, *w, u);
     CHECK(info.status == SolveStatus::kConverged);
     CHECK(u[0] == -1.0f);
     CHECK(std::abs(u[1] + 1.0f) <= 1e-5f);
@@ -489,7 +496,7 @@ Eigen::VectorXd SolveStored(const test::RowsQpFile& file, RowsQpInfo& info) {
   q.RowMaps();
   auto w = std::make_unique<RowsQpWorkspace<double, Nz, Nc>>();
   RowsQpData<double, Nz, Nc> data{q.hessian.data(), q.inverse_hessian.data(), q.rows.data(), q.inverse_hessian_rows.data(),
-                                  q.min_eigenvalue, file.slacks};
+                                  q.row_gram.data(), q.min_eigenvalue, file.slacks};
   Eigen::VectorXd x(Nz);
   info = SolveRowsQp<double, Nz, Nc>(data, file.linear.data(), file.lower.data(), file.upper.data(), file.row_lower.data(),
                                      file.row_upper.data(), RowsQpSettings<double>{}, *w, x.data());

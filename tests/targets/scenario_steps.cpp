@@ -113,6 +113,7 @@ struct RowsWorstCase {
     data.inverse_hessian = p.hessian_inverse;
     data.rows = p.row_matrix;
     data.inverse_hessian_rows = p.row_inverse_hessian;
+    data.row_gram = p.row_gram;
     data.min_eigenvalue = p.eigenvalue_min;
     return data;
   }
@@ -122,6 +123,7 @@ struct RowsWorstCase {
     data.inverse_hessian = p.soft_hessian_inverse;
     data.rows = p.soft_row_matrix;
     data.inverse_hessian_rows = p.soft_row_inverse_hessian;
+    data.row_gram = p.soft_row_gram;
     data.min_eigenvalue = p.soft_eigenvalue_min;
     data.decoupled_tail = kNs;
     return data;

@@ -262,6 +262,7 @@ struct MpcProblem {
   // Constraint rows (nullptr when Nc = 0): row_lower ≤ G U + o(z) ≤ row_upper, every row hard.
   const Scalar* row_matrix = nullptr;          ///< G (Nc × Nu·N), row-major
   const Scalar* row_inverse_hessian = nullptr; ///< H⁻¹ Gᵀ (Nu·N × Nc), column-major
+  const Scalar* row_gram = nullptr;            ///< G H⁻¹ Gᵀ (Nc × Nc, symmetric)
   const Scalar* row_parameter_map = nullptr;   ///< (Nc × kNumParameters), row-major: o(z) − row_offset
   const Scalar* row_offset = nullptr;          ///< (Nc)
   const Scalar* row_lower = nullptr;           ///< (Nc), −infinity: no lower bound
@@ -274,6 +275,7 @@ struct MpcProblem {
   const Scalar* slack_upper = nullptr;         ///< largest slack (Ns)
   const Scalar* soft_row_matrix = nullptr;     ///< G_s (Nc × Nzs), row-major
   const Scalar* soft_row_inverse_hessian = nullptr;  ///< M_s G_sᵀ (Nzs × Nc), column-major
+  const Scalar* soft_row_gram = nullptr;       ///< G_s M_s G_sᵀ (Nc × Nc, symmetric)
   const Scalar* soft_hessian = nullptr;        ///< H_s = blkdiag(H, q) (Nzs × Nzs)
   const Scalar* soft_hessian_inverse = nullptr;  ///< M_s = blkdiag(H⁻¹, 1/q)
   Scalar soft_eigenvalue_min = Scalar(0);      ///< ≤ λ_min(H_s)
@@ -699,6 +701,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
     rows_data.inverse_hessian = p.hessian_inverse;
     rows_data.rows = p.row_matrix;
     rows_data.inverse_hessian_rows = p.row_inverse_hessian;
+    rows_data.row_gram = p.row_gram;
     rows_data.min_eigenvalue = p.eigenvalue_min;
     auto* const hard_solver = ::new (static_cast<void*>(&w.solvers.hard)) RowsQpWorkspace<Scalar, Nz, Nc>;
     RowsQpInfo rows = SolveRowsQp<Scalar, Nz, Nc>(rows_data, w.linear.data(), w.lower.data(), w.upper.data(), w.row_lower_now.data(),
@@ -744,6 +747,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
         soft_data.inverse_hessian = p.soft_hessian_inverse;
         soft_data.rows = p.soft_row_matrix;
         soft_data.inverse_hessian_rows = p.soft_row_inverse_hessian;
+        soft_data.row_gram = p.soft_row_gram;
         soft_data.min_eigenvalue = p.soft_eigenvalue_min;
         soft_data.decoupled_tail = Ns;
         auto* const soft_solver = ::new (static_cast<void*>(&w.solvers.soft)) RowsQpWorkspace<Scalar, Nzs, Nc>;

@@ -5,9 +5,9 @@
 ///   minimise ½UᵀHU + fᵀU   subject to   lb ≤ U ≤ ub,   row_lower ≤ G U ≤ row_upper
 ///
 /// (U ∈ ℝ^Nz, G ∈ ℝ^{Nc×Nz}; a row bound may be ±infinity, i.e. absent; the box is finite, as
-/// the actuators' are). This is the first piece of state and output constraints (issue 17): the
-/// solver alone, not yet emitted into generated controllers; box-only controllers keep
-/// box_qp.hpp, which this file does not touch.
+/// the actuators' are). The constrained controllers' step (mpc_step.hpp) calls it for their QP
+/// in U and their soft QP over [U; s]; box-only controllers keep box_qp.hpp, which this file does
+/// not touch.
 ///
 /// Method: the dual active-set method of Goldfarb & Idnani (1983) in the metric of M = H⁻¹, the
 /// form of the box solver's Phase 2 (detail/box_qp_active_set.hpp, docs/solver.md §4) extended to
@@ -17,10 +17,13 @@
 /// R, T = R⁻¹ and P = M N_A R⁻¹. For a candidate n: r = Pᵀn (a row of P for a box bound), the
 /// active multipliers' rate z = T r, the primal step s = M n − P r (M n a column of M, or of the
 /// offline M Gᵀ for a row) and the Schur complement nᵀMn − ‖r‖², by which nᵀU rises per unit of
-/// the new multiplier. It adds the most violated constraint (violation / ‖n‖), or, when an active
-/// multiplier reaches zero on the way, drops that one and goes on towards the same constraint.
-/// The dual objective rises, so no working set repeats (in exact arithmetic). Per iteration
-/// ≈ a²/2 + 2a·Nz multiply-adds for the step and Nc·Nz to evaluate the rows; O(a·Nz) per drop.
+/// the new multiplier. It adds the violated constraint of largest dual gain (violation² / Schur
+/// complement, the complements of every box variable and row kept up to date), or, when an
+/// active multiplier reaches zero on the way, drops that one and goes on towards the same
+/// constraint. The dual objective rises, so no working set repeats (in exact arithmetic). G P is
+/// kept beside P, so Pᵀn of a row is a row of it and the rows' values follow the iterate through
+/// G s = G M n − (G P) r (G M n from the offline M Gᵀ or G M Gᵀ): per iteration ≈ a²/2 +
+/// a·(Nz + Nc) multiply-adds, as axpys; O(a·(Nz + Nc)) per drop; no Nc·Nz pass after the start.
 ///
 /// Statuses: kConverged when no constraint is violated by more than settings.feasibility_tolerance
 /// (relative: (b − nᵀU) / (‖n‖ + |b|)) when the active set finishes (kSolvedInaccurate when the clamped output violates a row by more); kInfeasible when a violated
@@ -63,6 +66,7 @@ struct RowsQpData {
   const Scalar* inverse_hessian;       ///< M = H⁻¹ (Nz×Nz)
   const Scalar* rows;                  ///< G (Nc×Nz, row-major: row i contiguous); nullptr when Nc = 0
   const Scalar* inverse_hessian_rows;  ///< M Gᵀ (Nz×Nc, column i = M g_i); nullptr when Nc = 0
+  const Scalar* row_gram;              ///< G M Gᵀ (Nc×Nc, symmetric): the rows' Gram matrix in M; nullptr when Nc = 0
   Scalar min_eigenvalue;               ///< μ ≤ λ_min(H), > 0: the certificate's modulus
   /// The last `decoupled_tail` variables are decoupled (H_ij = 0 for i ≠ j when either is among
   /// them; slacks of soft rows): each starts on its lower bound with multiplier H_ii lb_i + f_i
@@ -114,10 +118,14 @@ struct RowsQpWorkspace {
   alignas(64) Scalar basis[Nz * Nz];           ///< P = M N_A R⁻¹ (leading num_active columns)
   alignas(64) Scalar inverse_factor[Nz * Nz];  ///< T = R⁻¹ (upper triangular)
   alignas(64) Scalar factor[Nz * Nz];          ///< R (upper triangular), S = RᵀR
-  alignas(64) WorkVector<Scalar, Nz> x, step, row, direction, multipliers;
+  alignas(64) WorkVector<Scalar, Nz> x, step, row, direction, multipliers, product;
+  alignas(64) Scalar row_basis[(Nc > 0 ? Nc : 1) * Nz];  ///< G P (Nc × num_active, column-major, leading dimension Nc)
+  alignas(64) Scalar row_step[Nc > 0 ? Nc : 1];            ///< G step: the rows' rate along the step
   alignas(64) Scalar row_value[Nc > 0 ? Nc : 1];
   alignas(64) Scalar row_norm[Nc > 0 ? Nc : 1];
-  Scalar metric[Nz + Nc];  ///< 1/√(nᵀMn) of the box bounds (M_ii) and of the rows (g_iᵀ M g_i)
+  /// nᵀMn − ‖Pᵀn‖² of each box variable and row (the Schur complement it would enter with), kept
+  /// up to date by every add and drop: the entering constraint's dual gain.
+  Scalar schur_diagonal[Nz + Nc];
   int active_index[Nz];
   std::uint8_t is_active[kConstraints];
   int num_active;  ///< set by every solve (no initialiser: the type stays trivial, so a controller can overlay two)
@@ -128,9 +136,10 @@ constexpr std::size_t RowsQpWorkspaceBytes(int nz, int nc, std::size_t scalar_by
   const auto padded = [](std::size_t bytes) { return (bytes + 63) / 64 * 64; };
   const auto n = static_cast<std::size_t>(nz);
   const auto c = static_cast<std::size_t>(nc > 0 ? nc : 1);
-  // row_norm, metric, the indices, the flags (then aligned to int) and the count follow row_value unpadded.
+  // row_norm, schur_diagonal, the indices, the flags (then aligned to int) and the count follow row_value unpadded.
   const std::size_t tail = c * scalar_bytes + (n + static_cast<std::size_t>(nc)) * scalar_bytes + (4 * n + 2 * n + 2 * static_cast<std::size_t>(nc) + 3) / 4 * 4 + 4;
-  return 3 * padded(n * n * scalar_bytes) + 5 * padded(n * scalar_bytes) + padded(c * scalar_bytes) + padded(tail);
+  return 3 * padded(n * n * scalar_bytes) + 6 * padded(n * scalar_bytes) + padded(c * n * scalar_bytes) + 2 * padded(c * scalar_bytes) +
+         padded(tail);
 }
 static_assert(sizeof(RowsQpWorkspace<double, 60, 20>) == RowsQpWorkspaceBytes(60, 20, sizeof(double)));
 static_assert(sizeof(RowsQpWorkspace<float, 7, 3>) == RowsQpWorkspaceBytes(7, 3, sizeof(float)));
@@ -201,7 +210,7 @@ template <typename Scalar, int Nz, int Nc>
   const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : 5 * (Nz + Nc) + 20;
   bool valid = settings.max_iterations >= 0 && settings.feasibility_tolerance > Scalar(0) && settings.feasibility_tolerance < kInfinity &&
                limit > Scalar(0) && data.min_eigenvalue > Scalar(0) && data.hessian != nullptr &&
-               data.inverse_hessian != nullptr && (Nc == 0 || (data.rows != nullptr && data.inverse_hessian_rows != nullptr));
+               data.inverse_hessian != nullptr && (Nc == 0 || (data.rows != nullptr && data.inverse_hessian_rows != nullptr && data.row_gram != nullptr));
   for (int i = 0; valid && i < Nz; ++i) {
     valid = abs(linear[i]) <= limit && abs(lower[i]) <= limit && abs(upper[i]) <= limit && lower[i] <= upper[i];
   }
@@ -241,6 +250,7 @@ template <typename Scalar, int Nz, int Nc>
 
   const Constraints cons{lower, upper, row_lower, row_upper, data.rows, data.inverse_hessian, data.inverse_hessian_rows};
   MatrixMap basis(w.basis), inverse_factor(w.inverse_factor), factor(w.factor);
+  Eigen::Map<Eigen::Matrix<Scalar, (Nc > 0 ? Nc : 1), Nz>> row_basis(w.row_basis);
   for (int c = 0; c < kConstraints; ++c) w.is_active[c] = 0;
   w.num_active = 0;
   // U_unc = −M f.
@@ -250,72 +260,123 @@ template <typename Scalar, int Nz, int Nc>
   w.x = -w.x;
 
   const auto norm_of = [&](int c) -> Scalar { return Constraints::IsBox(c) ? Scalar(1) : w.row_norm[Constraints::Index(c)]; };
-  // 1/√(nᵀMn): the violation times it is the distance in the metric of H, the scale of the dual
-  // step; the entering constraint is the farthest in that metric (the Euclidean distance took 48
-  // instead of 21 iterations on the stored constrained instances, measured).
-  for (int i = 0; i < Nz; ++i) w.metric[i] = Scalar(1) / std::sqrt(data.inverse_hessian[static_cast<std::ptrdiff_t>(i) * (Nz + 1)]);
-  for (int i = 0; i < Nc; ++i) w.metric[Nz + i] = Scalar(1) / std::sqrt(cons.UnsignedDot(2 * Nz + i, cons.MColumn(2 * Nz + i)));
+  // The Schur complements on the empty working set: nᵀMn (M_ii, g_iᵀ M g_i).
+  for (int i = 0; i < Nz; ++i) w.schur_diagonal[i] = data.inverse_hessian[static_cast<std::ptrdiff_t>(i) * (Nz + 1)];
+  for (int i = 0; i < Nc; ++i) w.schur_diagonal[Nz + i] = data.row_gram[static_cast<std::ptrdiff_t>(i) * (Nc + 1)];
   // A violation b − nᵀU relative to the bound's size: the rounding of nᵀU grows with |U| (a second
   // reading: an absolute tolerance made accurate solves at |U| ~ 1e5 kSolvedInaccurate).
   const auto relative = [&](int c, Scalar gap) -> Scalar { return gap / (norm_of(c) + abs(cons.Bound(c))); };
   const auto update_rows = [&]() {
     for (int i = 0; i < Nc; ++i) w.row_value[i] = cons.RowDot(i, w.x.data());
   };
-  // The most violated inactive constraint, or −1 when none is violated by more than the tolerance.
-  // Violated means relatively (relative()); the most violated is the farthest as a distance in U,
-  // (b − nᵀU)/‖n‖ — choosing by the relative measure instead took 37 instead of 27 iterations on
-  // the stress instances (measured).
-  // One pass per kind, without divisions (the per-constraint form with Bound()/Value() and two
-  // divisions cost about as much as the rest of an iteration, measured).
+  // The entering constraint, or −1 when none is violated by more than the tolerance. Violated
+  // means relatively (relative()); among the violated, the one whose full step raises the dual
+  // objective most, violation² / Schur complement on the current working set (steepest edge, as
+  // the box solver's Phase 2). On the 15 stored constrained instances in U (n = 60) that takes
+  // 302 iterations in all, at most 33 (median 23), where the farthest in the metric of H
+  // (violation²/nᵀMn, the Schur complement on the empty set) took 392, at most 51 (median 21),
+  // and the farthest in U (violation/‖n‖) a median of 48, measured: the depth ceiling's rows at
+  // neighbouring steps, nearly parallel, are no longer added and dropped in turn.
+  // One pass per kind, one division per violated candidate only.
   const Scalar tolerance = settings.feasibility_tolerance;
+  const Scalar tiny = std::numeric_limits<Scalar>::min();
   const auto most_violated = [&]() -> int {
     int chosen = -1;
-    Scalar worst = Scalar(0);
-    const auto consider = [&](int c, Scalar gap, Scalar b, Scalar norm, Scalar inverse_metric) {
+    Scalar best = Scalar(0);
+    const auto consider = [&](int c, Scalar gap, Scalar b, Scalar norm, Scalar schur) {
       // Skip a constraint whose other side is active: with lower ≤ upper both can only be met
       // together, and an equality's far side shows the drift of the active one (rounding), which
       // would read as infeasible (found by a second reading: lb = ub at |U| ~ 1e5).
-      if (gap <= Scalar(0) || w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0) return;
-      const Scalar distance = gap * inverse_metric;
-      if (distance > worst && gap > tolerance * (norm + abs(b))) {
-        worst = distance;
+      if (gap <= tolerance * (norm + abs(b)) || w.is_active[c] != 0 || w.is_active[Constraints::Twin(c)] != 0) return;
+      // A complement at or below 0 (rounding of a dependent candidate) ranks first: prepare()
+      // recomputes it and decides.
+      const Scalar gain = gap * gap / (schur > tiny ? schur : tiny);
+      if (gain > best) {
+        best = gain;
         chosen = c;
       }
     };
     for (int i = 0; i < Nz; ++i) {
-      consider(i, lower[i] - w.x(i), lower[i], Scalar(1), w.metric[i]);
-      consider(Nz + i, w.x(i) - upper[i], upper[i], Scalar(1), w.metric[i]);
+      consider(i, lower[i] - w.x(i), lower[i], Scalar(1), w.schur_diagonal[i]);
+      consider(Nz + i, w.x(i) - upper[i], upper[i], Scalar(1), w.schur_diagonal[i]);
     }
     for (int i = 0; i < Nc; ++i) {
-      if (row_lower[i] != -kInfinity) consider(2 * Nz + i, row_lower[i] - w.row_value[i], row_lower[i], w.row_norm[i], w.metric[Nz + i]);
-      if (row_upper[i] != kInfinity) consider(2 * Nz + Nc + i, w.row_value[i] - row_upper[i], row_upper[i], w.row_norm[i], w.metric[Nz + i]);
+      if (row_lower[i] != -kInfinity) consider(2 * Nz + i, row_lower[i] - w.row_value[i], row_lower[i], w.row_norm[i], w.schur_diagonal[Nz + i]);
+      if (row_upper[i] != kInfinity) consider(2 * Nz + Nc + i, w.row_value[i] - row_upper[i], row_upper[i], w.row_norm[i], w.schur_diagonal[Nz + i]);
     }
     return chosen;
   };
-  // For candidate c: row = Pᵀn, direction = T row (the active multipliers' rate, negated), step =
-  // M n − P row; returns the Schur complement nᵀMn − ‖row‖² (= nᵀ step) and nᵀMn in `nmn`.
+  // For candidate c: row = Pᵀn (a row of P for a box bound, of G P for a row: no dot products),
+  // direction = T row (the active multipliers' rate, negated), step = M n − P row and row_step =
+  // G step = G M n − (G P) row (G M n a row of M Gᵀ or a column of G M Gᵀ, offline), so the row
+  // values follow the iterate in Nc·a instead of Nc·Nz multiply-adds. All as axpys, four columns
+  // per pass, sums taken k = 0, 1, 2, … (as box_qp_active_set.hpp). Returns the Schur complement
+  // nᵀMn − ‖row‖² (= nᵀ step) and nᵀMn in `nmn`.
   const auto prepare = [&](int c, Scalar& nmn) -> Scalar {
     const int a = w.num_active;
     const Scalar sign = Constraints::Sign(c);
-    const Scalar* mn = cons.MColumn(c);
+    const int index = Constraints::Index(c);
+    const bool box = Constraints::IsBox(c);
+    Scalar* const row = w.row.data();
+    Scalar* const direction = w.direction.data();
+    Scalar* const step = w.step.data();
     Scalar row_norm2 = Scalar(0);
-    for (int k = 0; k < a; ++k) {
-      const Scalar rk = cons.NormalDot(c, w.basis + static_cast<std::ptrdiff_t>(k) * Nz);
-      w.row(k) = rk;
-      row_norm2 += rk * rk;
+    {
+      const Scalar* const source = box ? w.basis + index : w.row_basis + index;
+      const std::ptrdiff_t stride = box ? Nz : (Nc > 0 ? Nc : 1);
+      for (int k = 0; k < a; ++k) {
+        const Scalar rk = sign * source[static_cast<std::ptrdiff_t>(k) * stride];
+        row[k] = rk;
+        row_norm2 += rk * rk;
+      }
     }
-    for (int i = 0; i < a; ++i) {
-      Scalar sum = Scalar(0);
-      for (int k = i; k < a; ++k) sum += inverse_factor(i, k) * w.row(k);
-      w.direction(i) = sum;
+    for (int i = 0; i < a; ++i) direction[i] = Scalar(0);
+    {
+      int k = 0;
+      for (; k + 4 <= a; k += 4) {
+        const Scalar* const t0 = w.inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+        const Scalar* const t1 = t0 + Nz;
+        const Scalar* const t2 = t1 + Nz;
+        const Scalar* const t3 = t2 + Nz;
+        const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+        // Rows ≥ k + 4 of these columns are exact zeros (T upper triangular).
+        for (int i = 0; i < k + 4; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
+      }
+      for (; k < a; ++k) {
+        const Scalar* const tk = w.inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
+        const Scalar rk = row[k];
+        for (int i = 0; i <= k; ++i) direction[i] += rk * tk[i];
+      }
     }
-    for (int i = 0; i < Nz; ++i) w.step(i) = sign * mn[i];
-    for (int k = 0; k < a; ++k) {
-      const Scalar rk = w.row(k);
-      const Scalar* pk = w.basis + static_cast<std::ptrdiff_t>(k) * Nz;
-      for (int i = 0; i < Nz; ++i) w.step(i) -= rk * pk[i];
+    const auto axpys = [a, row](Scalar* y, const Scalar* columns, int n, std::ptrdiff_t ld) {
+      int k = 0;
+      for (; k + 4 <= a; k += 4) {
+        const Scalar* const p0 = columns + static_cast<std::ptrdiff_t>(k) * ld;
+        const Scalar* const p1 = p0 + ld;
+        const Scalar* const p2 = p1 + ld;
+        const Scalar* const p3 = p2 + ld;
+        const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
+        for (int i = 0; i < n; ++i) y[i] = y[i] - r0 * p0[i] - r1 * p1[i] - r2 * p2[i] - r3 * p3[i];
+      }
+      for (; k < a; ++k) {
+        const Scalar* const pk = columns + static_cast<std::ptrdiff_t>(k) * ld;
+        const Scalar rk = row[k];
+        for (int i = 0; i < n; ++i) y[i] -= rk * pk[i];
+      }
+    };
+    const Scalar* const mn = cons.MColumn(c);
+    for (int i = 0; i < Nz; ++i) step[i] = sign * mn[i];
+    axpys(step, w.basis, Nz, Nz);
+    if constexpr (Nc > 0) {
+      if (box) {
+        for (int i = 0; i < Nc; ++i) w.row_step[i] = sign * data.inverse_hessian_rows[static_cast<std::ptrdiff_t>(i) * Nz + index];
+      } else {
+        const Scalar* const gram = data.row_gram + static_cast<std::ptrdiff_t>(index) * Nc;
+        for (int i = 0; i < Nc; ++i) w.row_step[i] = sign * gram[i];
+      }
+      axpys(w.row_step, w.row_basis, Nc, Nc);
     }
-    nmn = cons.UnsignedDot(c, mn);  // n = ±e_i or ±g_i: the signs cancel
+    nmn = box ? mn[index] : data.row_gram[static_cast<std::ptrdiff_t>(index) * (Nc + 1)];  // n = ±e_i or ±g_i: the signs cancel
     return nmn - row_norm2;
   };
   // Adds candidate c (after prepare) with the Schur complement `schur` > 0.
@@ -327,7 +388,16 @@ template <typename Scalar, int Nz, int Nc>
     for (int i = 0; i < a; ++i) inverse_factor(i, a) = -w.direction(i) * inverse_d;
     for (int k = 0; k < a; ++k) inverse_factor(a, k) = Scalar(0);
     inverse_factor(a, a) = inverse_d;
-    for (int i = 0; i < Nz; ++i) basis(i, a) = w.step(i) * inverse_d;
+    for (int i = 0; i < Nz; ++i) {
+      const Scalar v = w.step(i) * inverse_d;
+      basis(i, a) = v;
+      w.schur_diagonal[i] -= v * v;
+    }
+    for (int i = 0; i < Nc; ++i) {
+      const Scalar v = w.row_step[i] * inverse_d;
+      w.row_basis[static_cast<std::ptrdiff_t>(a) * Nc + i] = v;
+      w.schur_diagonal[Nz + i] -= v * v;
+    }
     w.multipliers(a) = multiplier;
     w.active_index[a] = c;
     w.is_active[c] = 1;
@@ -339,7 +409,11 @@ template <typename Scalar, int Nz, int Nc>
     CholeskyDeleteInPlace(factor, a, k, [&](int p, Scalar c, Scalar s) {
       RotateColumns(basis, Nz, p, c, s);
       RotateColumns(inverse_factor, p + 2, p, c, s);
+      if constexpr (Nc > 0) RotateColumns(row_basis, Nc, p, c, s);
     });
+    // The rotations keep the row norms of P and G P; the dropped direction is now their last column.
+    for (int i = 0; i < Nz; ++i) w.schur_diagonal[i] += basis(i, a - 1) * basis(i, a - 1);
+    for (int i = 0; i < Nc; ++i) w.schur_diagonal[Nz + i] += row_basis(i, a - 1) * row_basis(i, a - 1);
     for (int col = 0; col + 1 < a; ++col) {
       for (int row = k; row + 1 < a; ++row) inverse_factor(row, col) = inverse_factor(row + 1, col);
       for (int row = col + 1; row + 1 < a; ++row) inverse_factor(row, col) = Scalar(0);
@@ -385,16 +459,20 @@ template <typename Scalar, int Nz, int Nc>
       Scalar schur = prepare(p, scale);
       const Scalar violation = cons.Bound(p) - cons.Value(p, w.x.data(), w.row_value);  // > 0 while pending
       // Dependence. schur = nᵀMn − ‖r‖² = nᵀMn·sin²θ (θ the M-angle between n and the active
-      // normals) cancels: its rounding is about ε·nᵀMn. Where it is small, recompute it as sᵀHs
-      // (one mat-vec), whose relative rounding is about ε/sinθ; n counts as in the span of the
-      // active normals (no primal step) below sinθ = 10²ε (2e-14 in double, 1e-5 in float). A
-      // near-parallel but independent row — a state bound at two neighbouring prediction steps — is
-      // then still added (found by a
-      // second reading: the cancelled form alone cut at sinθ ≈ 5e-7, and in float at 1e-2).
-      if (schur < Scalar(1e-3) * scale) {
+      // normals) cancels: its rounding is about ε·nᵀMn, relative ε/sin²θ, and the step's length
+      // t = violation/schur leaves that fraction of the violation. Where it could exceed 1/50 of
+      // the feasibility tolerance, recompute it as sᵀHs (one mat-vec), whose relative rounding is
+      // about ε/sinθ: below sin²θ ≈ 1e-5 in double, 0.06 in float. (The fixed cut at sin²θ = 1e-3
+      // did that mat-vec on most iterations of the depth-ceiling instances, whose rows at
+      // neighbouring steps are nearly parallel: 2.6× the solve time, measured.) n counts as in the
+      // span of the active normals (no primal step) below sinθ = 10²ε (2e-14 in double, 1e-5 in
+      // float). A near-parallel but independent row — a state bound at two neighbouring prediction
+      // steps — is then still added (found by a second reading: the cancelled form alone cut at
+      // sinθ ≈ 5e-7, and in float at 1e-2).
+      if (schur * settings.feasibility_tolerance < Scalar(50) * eps * scale) {
         const Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>> h(data.hessian);
-        schur = Scalar(0);
-        for (int i = 0; i < Nz; ++i) schur += w.step(i) * (h.row(i).dot(w.step));
+        w.product.noalias() = h * w.step;  // one mat-vec (H is symmetric: H s, not row by row)
+        schur = w.step.dot(w.product);
       }
       // A full working set (Nz independent normals) leaves no primal direction either: the guard
       // keeps the factor within its Nz columns whatever the rounding.
@@ -432,7 +510,10 @@ template <typename Scalar, int Nz, int Nc>
       }
       ++iterations;
       const Scalar t = t1 < t2 ? t1 : t2;
-      if (primal) w.x += t * w.step;
+      if (primal) {
+        w.x += t * w.step;
+        for (int i = 0; i < Nc; ++i) w.row_value[i] += t * w.row_step[i];
+      }
       for (int k = 0; k < a; ++k) w.multipliers(k) -= t * w.direction(k);
       pending += t;
       if (settings.row_multiplier_limit != nullptr) {
@@ -454,7 +535,6 @@ template <typename Scalar, int Nz, int Nc>
       } else {
         break;  // t non-finite (overflow): end; the finite check below gives the safe output
       }
-      if (primal) update_rows();
     }
     if (infeasible) {
       status = SolveStatus::kInfeasible;
