@@ -593,12 +593,19 @@ constexpr Scalar kRowNorm1[] = {
 };
 static_assert(std::size(kRowNorm1) == 1 * 10);
 
-// ρ of each row's slack (kInfinity: hard row): past it, in the hard solve, the row gives way (the soft QP over [U; s]).
+// ρ of each row's slack (kInfinity: hard row).
 // Shape 1 x 10.
 constexpr Scalar kRowPrice[] = {
     kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity,
 };
 static_assert(std::size(kRowPrice) == 10);
+
+// Largest multiplier of each row in the QP with every row hard: ρ for a soft row, the least-violation price for a hard one.
+// Shape 1 x 10.
+constexpr Scalar kRowMultiplierLimit[] = {
+    1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911, 1953637.3775488911,
+};
+static_assert(std::size(kRowMultiplierLimit) == 10);
 
 // ρ: the slacks' l1 price, QP units (half the spec's weight).
 // Shape 1 x 10, row-major.
@@ -840,6 +847,7 @@ constexpr Problem MakeProblem() {
   p.max_newton_iterations = 80;
   p.max_gradient_iterations = 300;
   p.tolerance = 1e-06;  // bound on |U − U*|₂ [input units]
+  p.max_row_iterations = 70;  // rows iterations of one step in all (its rows solves together), derived: Nu·N + Nc
   p.row_matrix = kRowMatrix;
   p.row_inverse_hessian = kRowInverseHessian;
   p.row_gram = kRowGram;
@@ -849,6 +857,7 @@ constexpr Problem MakeProblem() {
   p.row_upper = kRowUpper;
   p.row_norm1 = kRowNorm1;
   p.row_price = kRowPrice;
+  p.row_multiplier_limit = kRowMultiplierLimit;
   p.slack_price = kSlackPrice;
   p.slack_upper = kSlackUpper;
   p.num_soft_slacks = 0;  // the rest are hard rows' (least violation when infeasible)

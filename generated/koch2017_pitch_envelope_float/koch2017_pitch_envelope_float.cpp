@@ -633,12 +633,19 @@ constexpr Scalar kRowNorm1[] = {
 };
 static_assert(std::size(kRowNorm1) == 1 * 20);
 
-// ρ of each row's slack (kInfinity: hard row): past it, in the hard solve, the row gives way (the soft QP over [U; s]).
+// ρ of each row's slack (kInfinity: hard row).
 // Shape 1 x 20.
 constexpr Scalar kRowPrice[] = {
     112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f,
 };
 static_assert(std::size(kRowPrice) == 20);
+
+// Largest multiplier of each row in the QP with every row hard: ρ for a soft row, the least-violation price for a hard one.
+// Shape 1 x 20.
+constexpr Scalar kRowMultiplierLimit[] = {
+    112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f, 112.45735f,
+};
+static_assert(std::size(kRowMultiplierLimit) == 20);
 
 // ρ: the slacks' l1 price, QP units (half the spec's weight).
 // Shape 1 x 10, row-major.
@@ -910,6 +917,7 @@ constexpr Problem MakeProblem() {
   p.max_newton_iterations = 80;
   p.max_gradient_iterations = 300;
   p.tolerance = 0.1f;  // bound on |U − U*|₂ [input units]
+  p.max_row_iterations = 80;  // rows iterations of one step in all (its rows solves together), derived: Nu·N + Nc
   p.row_matrix = kRowMatrix;
   p.row_inverse_hessian = kRowInverseHessian;
   p.row_gram = kRowGram;
@@ -919,6 +927,7 @@ constexpr Problem MakeProblem() {
   p.row_upper = kRowUpper;
   p.row_norm1 = kRowNorm1;
   p.row_price = kRowPrice;
+  p.row_multiplier_limit = kRowMultiplierLimit;
   p.slack_price = kSlackPrice;
   p.slack_upper = kSlackUpper;
   p.num_soft_slacks = 10;  // the rest are hard rows' (least violation when infeasible)

@@ -69,8 +69,17 @@ class Emitter {
       for (int r = 0; r < rows.num_rows; ++r) {
         for (int k = 0; k < rows.num_soft_slacks; ++k) row_price(r) = rows.matrix(r, nz + k) != 0.0 ? rows.slack_price(k) : row_price(r);
       }
-      BoundArray(out, "kRowPrice", row_price,
-                 "ρ of each row's slack (kInfinity: hard row): past it, in the hard solve, the row gives way (the soft QP over [U; s]).");
+      BoundArray(out, "kRowPrice", row_price, "ρ of each row's slack (kInfinity: hard row).");
+      // Past its limit, in the QP with every row hard, a row gives way: a soft row at ρ (the soft
+      // QP over [U; s] follows), a hard row at its least-violation price (so a hard solve whose
+      // rows cannot be met stops there instead of spending the step's rows budget on diverging
+      // multipliers; the least-violation plan follows).
+      Eigen::VectorXd row_limit = row_price;
+      for (int r = 0; r < rows.num_rows; ++r) {
+        for (int k = rows.num_soft_slacks; k < ns; ++k) row_limit(r) = rows.matrix(r, nz + k) != 0.0 ? rows.slack_price(k) : row_limit(r);
+      }
+      BoundArray(out, "kRowMultiplierLimit", row_limit,
+                 "Largest multiplier of each row in the QP with every row hard: ρ for a soft row, the least-violation price for a hard one.");
       Array(out, "kSlackPrice", rows.slack_price.transpose(), "ρ: the slacks' l1 price, QP units (half the spec's weight).");
       Array(out, "kSlackUpper", rows.slack_upper.transpose(), "Largest slack [row units].");
       Array(out, "kSoftRowMatrix", rows.matrix, "G_s = [G, ±E] over [U; s]: +1 on a soft row's lower side, −1 on its upper side.");
@@ -494,11 +503,14 @@ class Emitter {
     out += fmt::format("  p.max_gradient_iterations = {};\n", g_.spec.max_gradient_iterations);
     out += fmt::format("  p.tolerance = {};  // bound on |U − U*|₂ [input units]\n", Number(g_.spec.tolerance));
     if (g_.constraints) {
+      out += fmt::format("  p.max_row_iterations = {};  // rows iterations of one step in all (its rows solves together){}\n",
+                         g_.spec.max_row_iterations, g_.row_budget_derived ? ", derived: Nu·N + Nc" : "");
       out += "  p.row_matrix = kRowMatrix;\n  p.row_inverse_hessian = kRowInverseHessian;\n  p.row_gram = kRowGram;\n";
       out += "  p.row_parameter_map = kRowParameterMap;\n  p.row_offset = kRowOffset;\n";
       out += "  p.row_lower = kRowLower;\n  p.row_upper = kRowUpper;\n  p.row_norm1 = kRowNorm1;\n";
       if (g_.constraints->num_slacks > 0) {
-        out += "  p.row_price = kRowPrice;\n  p.slack_price = kSlackPrice;\n  p.slack_upper = kSlackUpper;\n";
+        out += "  p.row_price = kRowPrice;\n  p.row_multiplier_limit = kRowMultiplierLimit;\n";
+        out += "  p.slack_price = kSlackPrice;\n  p.slack_upper = kSlackUpper;\n";
         out += fmt::format("  p.num_soft_slacks = {};  // the rest are hard rows' (least violation when infeasible)\n",
                            g_.constraints->num_soft_slacks);
         out += "  p.soft_row_matrix = kSoftRowMatrix;\n  p.soft_row_inverse_hessian = kSoftRowInverseHessian;\n";

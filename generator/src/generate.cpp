@@ -122,6 +122,10 @@ GeneratedController Generate(const ControllerSpec& spec) {
     g.spec.max_gradient_iterations = DerivedGradientCap(condition);
     g.gradient_cap_derived = true;
   }
+  if (g.constraints && g.spec.max_row_iterations == kDerivedCap) {
+    g.spec.max_row_iterations = DerivedRowBudget(nz, g.constraints->num_rows);
+    g.row_budget_derived = true;
+  }
   g.worst_case_matvecs = 2.0 * g.spec.max_newton_iterations + g.spec.max_gradient_iterations + 10.0;
   if (spec.scalar == ScalarType::kFloat) {
     g.float_rounding_floor = FloatRoundingFloor(condition, g.input_lower, g.input_upper);
@@ -157,6 +161,10 @@ std::size_t ControllerWorkspaceBytes(const GeneratedController& g) {
 
 int DerivedNewtonCap(int num_variables) {
   return static_cast<int>(std::clamp<long>(2L * num_variables, 80L, kMaxSolverIterations));
+}
+
+int DerivedRowBudget(int num_variables, int num_rows) {
+  return static_cast<int>(std::clamp<long>(static_cast<long>(num_variables) + num_rows, 1L, kMaxSolverIterations));
 }
 
 int DerivedGradientCap(double condition_number) {

@@ -44,14 +44,25 @@ int Run(int argc, char** argv) {
                controller.worst_case_matvecs * 2.0 * nz * nz);
     // The worst step on a Cortex-M7 at 480 MHz, from the instruction counts of docs/your-vehicle.md
     // (3.3 instructions per multiply-add of a mat-vec at the caps, 0.6-1.0 cycles each, docs/targets.md).
-    const double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;
+    double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;
+    if (controller.constraints) {
+      // A constrained step: its rows budget on top (the box solve is its fallback). The dearest rows
+      // iteration, a drop from a nearly full working set, measured about 8.3 instructions per entry
+      // of the Nzs × (Nzs + Nc) block it rotates on the Cortex-M7 (docs/targets.md: 52 147 at
+      // Nzs = 70, Nc = 20); three solves' set-up, two mat-vecs of Nzs² each.
+      const double nzs = nz + controller.constraints->num_slacks, nc = controller.constraints->num_rows;
+      instructions += s.max_row_iterations * 8.3 * nzs * (nzs + nc) + 3.0 * 2.0 * 3.3 * nzs * nzs;
+      fmt::print("holdfast-generate: rows budget {} iterations per step{} (the rows solves together; spent: the box-only solve)\n",
+                 s.max_row_iterations, controller.row_budget_derived ? " (derived: Nu·N + Nc)" : "");
+    }
     const double fast_s = 0.6 * instructions / 480e6, slow_s = 1.0 * instructions / 480e6;
     fmt::print("holdfast-generate: worst step at the caps on a 480 MHz Cortex-M7: roughly {:.3g}-{:.3g} ms, {:.3g}-{:.3g} % of Ts\n",
                fast_s * 1e3, slow_s * 1e3, 100.0 * fast_s / s.sample_time, 100.0 * slow_s / s.sample_time);
     if (slow_s > s.sample_time) {
       fmt::print("holdfast-generate: warning: at its caps a step may take longer than the sample time on such a target; measure "
                  "it (targets.py count, docs/your-vehicle.md §5) and lower [solver].max_gradient_iterations / "
-                 "max_newton_iterations (a capped step still returns its best feasible iterate) or the horizon\n");
+                 "max_newton_iterations{} (a capped step still returns its best feasible iterate) or the horizon\n",
+                 controller.constraints ? " / max_row_iterations" : "");
     }
     if (controller.estimator) {
       const auto& sd = controller.estimator->reference_posterior_std;

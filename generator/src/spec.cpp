@@ -592,7 +592,8 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   // [solver]
   const toml::table* solver = r.Table("solver", false);
   if (solver) {
-    r.RejectUnknownKeys(*solver, "solver", {"max_newton_iterations", "max_gradient_iterations", "tolerance", "accept_float_rounding"});
+    r.RejectUnknownKeys(*solver, "solver",
+                        {"max_newton_iterations", "max_gradient_iterations", "max_row_iterations", "tolerance", "accept_float_rounding"});
   }
   // Absent caps are derived from the problem by Generate() (docs/spec.md, [solver]): kDerivedCap.
   const long default_newton = kDerivedCap, default_gradient = kDerivedCap;
@@ -604,6 +605,19 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
   if (gradient_given && (gradient < 0 || gradient > kMaxSolverIterations)) Fail(path, "[solver].max_gradient_iterations", fmt::format("must be in [0, {}], got {}", kMaxSolverIterations, gradient), "use e.g. 300, or leave it out (derived from the problem)");
   spec.max_newton_iterations = static_cast<int>(newton);
   spec.max_gradient_iterations = static_cast<int>(gradient);
+  const long default_rows = kDerivedCap;
+  const long row_budget = r.Integer(solver, "solver", "max_row_iterations", &default_rows, "give a count, e.g. 80");
+  if (solver && solver->get("max_row_iterations")) {
+    if (spec.constraints.empty()) {
+      Fail(path, "[solver].max_row_iterations", "only for a controller with [[constraints]] (it caps their rows solves)",
+           "remove it, or add the [[constraints]] it is for");
+    }
+    if (row_budget < 1 || row_budget > kMaxSolverIterations) {
+      Fail(path, "[solver].max_row_iterations", fmt::format("must be in [1, {}], got {}", kMaxSolverIterations, row_budget),
+           "use e.g. 80, or leave it out (derived: Nu·N + the number of rows)");
+    }
+  }
+  spec.max_row_iterations = static_cast<int>(row_budget);
   spec.accept_float_rounding = r.Bool(solver, "solver", "accept_float_rounding", false, "write accept_float_rounding = true");
   if (solver && solver->get("accept_float_rounding") && spec.scalar != ScalarType::kFloat) {
     Fail(path, "[solver].accept_float_rounding", "only for scalar = \"float\"", "remove it (a double controller has no float rounding)");

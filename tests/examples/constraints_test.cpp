@@ -199,3 +199,58 @@ TEST_CASE("Constraints: an attitude envelope on phi +- theta during a recovery w
 }
 
 }  // namespace holdfast::validation
+
+namespace holdfast::validation {
+namespace {
+
+TEST_CASE("Constraints: a step's rows solves share one budget of iterations, and a spent budget takes the box-only solve") {
+  // The pitch envelope without preview (c = 0) is the recorded run whose steps take the most rows
+  // iterations (hard solve, then the soft one; measured up to 69 of the derived budget 80). Each
+  // sample is replayed with the budget at 1, 10, 30 and the generated one: no step spends more
+  // rows iterations than its budget, a tight budget sends steps to the box-only solve (path
+  // rows_fallback, thrust within the box), and the generated budget sends none there (every
+  // sample of the 40 s run).
+  using D = generated::koch2017_pitch_envelope::Descriptor;
+  const RunResult run = RunKept("pitch_envelope", "mpc_pitch_envelope", 0.0);
+  const auto& generated = D::problem();
+  CHECK(generated.max_row_iterations == D::kNumDecisionVariables + D::kNumRows);  // derived: Nu·N + Nc
+  auto w = std::make_unique<D::Workspace>();
+  for (const int budget : {1, 10, 30, generated.max_row_iterations}) {
+    D::Problem p = generated;
+    p.max_row_iterations = budget;
+    int rows_steps = 0, fallback = 0, most = 0;
+    for (const SampleRecord& sample : run.samples) {
+      D::StateVector x, reference;
+      D::PreviewMatrix preview;
+      for (int i = 0; i < D::kNumStates; ++i) x(i) = sample.inputs[static_cast<size_t>(i)];
+      for (int i = 0; i < D::kNumStates; ++i) reference(i) = sample.inputs[static_cast<size_t>(D::kNumStates + i)];
+      for (int j = 0; j < D::kHorizon; ++j) {
+        for (int i = 0; i < D::kNumPreviewed; ++i) preview(i, j) = sample.inputs[static_cast<size_t>(2 * D::kNumStates + j * D::kNumPreviewed + i)];
+      }
+      D::Reset(*w);
+      D::InputVector thrust;
+      const runtime::StepInfo info = runtime::MpcStep(p, x, reference, preview, *w, thrust);
+      if (info.path == runtime::StepPath::kUnconstrained) continue;
+      ++rows_steps;
+      fallback += info.path == runtime::StepPath::kRowsFallback ? 1 : 0;
+      most = std::max(most, info.row_iterations);
+      CHECK(info.row_iterations <= budget);
+      CHECK(info.path != runtime::StepPath::kInvalidInput);
+      for (int i = 0; i < D::kNumInputs; ++i) {
+        CHECK(std::isfinite(thrust(i)));
+        CHECK(thrust(i) >= generated.input_lower[i]);
+        CHECK(thrust(i) <= generated.input_upper[i]);
+      }
+    }
+    MESSAGE("budget ", budget, ": ", rows_steps, " constrained steps, ", fallback, " to the box-only solve, most rows iterations ", most);
+    REQUIRE(rows_steps >= 100);
+    if (budget <= 10) CHECK(fallback > rows_steps / 2);
+    if (budget == generated.max_row_iterations) {
+      CHECK(fallback == 0);
+      CHECK(most > 30);  // the run needs more than the tight budgets allow: they are a real test
+    }
+  }
+}
+
+}  // namespace
+}  // namespace holdfast::validation

@@ -343,7 +343,10 @@ CaseGenerator::Layout MakeLayout(const std::vector<StateRowByName>& rows) {
 }
 
 /// Minimum shares (of the cases with the generated caps) on each path of a constrained step, and
-/// of capped steps with starved caps; about half the shares measured with these seeds.
+/// of capped steps with starved caps; about half the shares measured with these seeds. Since the
+/// rows solves share one budget per step (derived Nu·N + Nc), 17–29 % of these far-off states
+/// take the box-only solve (rows_fallback) with the generated caps, and a soft row gives way on
+/// 7–26 % (measured; 14–41 % with a cap per solve of 5(n + Nc) + 20).
 struct RowsPathShares {
   double unconstrained, rows, fallback, relaxed, invalid, capped_when_starved;
   double slack;  ///< cases where a soft row gave way (StepInfo::largest_slack > 0)
@@ -482,7 +485,7 @@ void RowsCampaign(const char* name, std::uint32_t seed, long cases, const RowsPa
 // has no hard rows, the arm's hard rows are on inputs and always within reach), invalid
 // 0.19–0.20, capped when starved 0.63–0.69, a soft row giving way 0.22–0.28 (0 with hard rows
 // only). The minimums are about half.
-inline constexpr RowsPathShares kSoftRowsMinimum{0.06, 0.3, 0.0, 0.0, 0.1, 0.3, 0.1};
+inline constexpr RowsPathShares kSoftRowsMinimum{0.06, 0.3, 0.0, 0.0, 0.1, 0.3, 0.02};
 inline constexpr RowsPathShares kHardRowsMinimum{0.06, 0.2, 0.0, 0.1, 0.1, 0.3, 0.0};
 
 // The state rows of specs/koch2017_pitch_envelope.toml, koch2017_depth_ceiling.toml and

@@ -67,12 +67,17 @@ TEST_CASE("fuzz: koch2017_pitch_envelope_float keeps the constrained contract on
 // the same (near w = −0.5 m/s, z = 0.15 m it flips with the last bit of z). (At c944c3f, before
 // the rows solver's entering rule changed in e1d9516, q = −0.07 rad/s at the ceiling with a
 // previewed heave ramp w3 = −12·(j+1) N did the same; it now gives rows_relaxed.)
+// Since the step's rows solves share one budget (the generated 70 = Nu·N + Nc), this state needs
+// more than it: the hard solve stops at 24 iterations (a row's multiplier past its least-violation
+// price), the least-violation solve needs 56 more; with the generated budget the step takes the
+// box-only solve and says so (status max_iterations, path rows_fallback), with a budget that
+// allows both (0: 5(Nu·N + Nc) + 20) it returns the least-violation plan.
 TEST_CASE("fuzz finding: koch2017_depth_ceiling rising towards the ceiling too fast to stop returns the least-violation plan") {
   using C = Koch2017DepthCeiling;
   using Problem = C::Problem;
   constexpr int Nz = Problem::kNumDecisionVariables, Nq = Problem::kNumParameters;
   namespace ceiling = generated::koch2017_depth_ceiling;
-  const Problem& p = C::problem();
+  Problem p = C::problem();
   CaseSignals<Problem> signals;
   signals.x.setZero();
   signals.x(StateIndex<C>("w")) = -0.65;  // heave velocity, + down: rising
@@ -80,6 +85,12 @@ TEST_CASE("fuzz finding: koch2017_depth_ceiling rising towards the ceiling too f
   signals.reference.setZero();
   signals.preview.setZero();
   auto w = std::make_unique<C::Workspace>();
+  runtime::MpcReset(*w);
+  const CaseOutcome generated_budget = CheckSignals(p, signals, *w);
+  CHECK(generated_budget.ok);
+  CHECK(generated_budget.status == runtime::SolveStatus::kMaxIterations);
+  CHECK(generated_budget.path == runtime::StepPath::kRowsFallback);
+  p.max_row_iterations = 0;
   runtime::MpcReset(*w);
   const CaseOutcome outcome = CheckSignals(p, signals, *w);
   REQUIRE(outcome.infeasible_proved);  // no plan within the box holds the ceiling

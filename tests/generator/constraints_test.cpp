@@ -177,4 +177,21 @@ TEST_CASE("Constraints: spec errors name the constraint, the field and the fix")
   CHECK(!m.empty());
 }
 
+TEST_CASE("Constraints: the rows budget [solver].max_row_iterations, derived Nu·N + Nc or given, only with constraints") {
+  const GeneratedController derived = Generate(ParseSpecText(std::string(kBase) + kConstraints, "rows.toml"));
+  REQUIRE(derived.constraints.has_value());
+  CHECK(derived.row_budget_derived);
+  CHECK(derived.spec.max_row_iterations == 6 * 8 + derived.constraints->num_rows);
+  const GeneratedController given =
+      Generate(ParseSpecText(std::string(kBase) + "[solver]\nmax_row_iterations = 33\n" + kConstraints, "rows.toml"));
+  CHECK(!given.row_budget_derived);
+  CHECK(given.spec.max_row_iterations == 33);
+  std::string m = Error(std::string(kBase) + "[solver]\nmax_row_iterations = 0\n" + kConstraints);
+  CHECK(m.find("bad.toml: [solver].max_row_iterations: must be in [1, 100000], got 0") != std::string::npos);
+  CHECK(m.find("Fix: use e.g. 80, or leave it out (derived: Nu·N + the number of rows)") != std::string::npos);
+  m = Error(std::string(kBase) + "[solver]\nmax_row_iterations = 40\n");
+  CHECK(m.find("[solver].max_row_iterations: only for a controller with [[constraints]]") != std::string::npos);
+  CHECK(m.find("Fix: remove it, or add the [[constraints]] it is for") != std::string::npos);
+}
+
 }  // namespace holdfast::gen

@@ -246,7 +246,7 @@ TEST_CASE("Spec error: a [solver] tolerance that is not a finite number is rejec
 
 TEST_CASE("Spec error: an unknown [solver] key lists the allowed ones") {
   CheckMessage(GenerateError(std::string(kValidSpec) + "[solver]\nmax_iterations = 80\n"),
-               {"[solver].max_iterations: unknown key", "max_newton_iterations, max_gradient_iterations, tolerance"});
+               {"[solver].max_iterations: unknown key", "max_newton_iterations, max_gradient_iterations, max_row_iterations, tolerance"});
 }
 
 TEST_CASE("Spec error: a negative rate_limit names the input and the value") {

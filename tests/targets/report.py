@@ -23,9 +23,14 @@ def _steps(r, *sets):
 CAP_SETS = ("cap_stress", "cap_recovery", "cap_estimated")
 
 # Constrained controllers (rows, scenario_steps.cpp): their bound at the caps is held to the same
-# budget as the others (10 % of Ts on the M7, Ts on the M4) and the verdict is printed, but a miss
-# does not fail the report yet: the constrained step's caps are the runtime's to choose (issue 17).
-ROWS_BUDGET_ENFORCED = False
+# budget as the others (10 % of Ts on the M7, Ts on the M4) and the verdict printed; a miss fails
+# the report for these (target: controllers), the double ones on the M7 and the float one on the
+# M4, as issue 17 asks. The float one on the M7 misses (its dearest rows iteration, a drop at a
+# nearly full working set, costs 2.5x the double one's there: 130 k instructions) and is reported.
+ROWS_BUDGET_ENFORCED = {
+    "m7": ("koch2017_pitch_envelope", "koch2017_depth_ceiling"),
+    "m4": ("koch2017_pitch_envelope_float",),
+}
 
 
 def _budget(tg, c, instructions, sample_time, rows=False):
@@ -36,9 +41,10 @@ def _budget(tg, c, instructions, sample_time, rows=False):
     applies = c in tg.budget_controllers or (rows and tg.budget_fraction is not None)
     over = applies and at_budget > limit
     verdict = ("**missed**" if over else "met") if applies else "(no target)"
-    if rows and over and not ROWS_BUDGET_ENFORCED:
+    enforced = not rows or c in ROWS_BUDGET_ENFORCED.get(tg.name, ())
+    if over and not enforced:
         verdict = "**missed** (reported, not enforced)"
-    return at_budget, limit, verdict, over and (not rows or ROWS_BUDGET_ENFORCED)
+    return at_budget, limit, verdict, over and enforced
 
 
 def _scenario(r, unconstrained=None):
@@ -306,15 +312,14 @@ def render(targets, results, symbols, fvd, budget, sample_time, float_tolerance,
 
 
 def rows_cap_for_budget(bound, budget_instructions):
-    """The largest max_row_iterations (one cap for every rows solve, as the problem has) with which
+    """The largest max_row_iterations (the step's rows budget, shared by its rows solves) with which
     the bound stays within `budget_instructions`, the box caps unchanged; 0 when none does (the
-    step's fixed work and the box fallback at its caps alone exceed it)."""
+    step's fixed work, the other solves' set-up and the box fallback at its caps alone exceed it)."""
     best = None
+    rate = max(bound["costs"].values())
     for e in bound["per_step"]:
-        fixed = e["cap_box"] + e["relaxed_setup"]
-        rate = sum(bound["costs"].values())
-        credit = sum(e["base"][s] * c for s, c in bound["costs"].items())
-        n = int((budget_instructions - fixed + credit) // rate) if rate > 0 else 0
+        fixed = e["cap_box"] + sum(v for s, v in e["setup"].items() if s != "hard")
+        n = int((budget_instructions - fixed) // rate) + e["base"]["hard"] if rate > 0 else 0
         n = max(n, 0)
         best = n if best is None else min(best, n)
     return best or 0
@@ -326,20 +331,22 @@ def _rows_section(w, targets, results, constrained, sample_time):
     w("A constrained step (Nc > 0 rows) that the unconstrained minimiser does not settle runs up to three rows solves")
     w("(`SolveRowsQp`: every row hard; the soft QP over [U; s] when it has soft rows and the hard one did not finish;")
     w("the plan of least violation when the hard rows have no common point with the box), then, when none finished,")
-    w("the box solve as the fallback. Each rows solve is capped by `max_row_iterations` (0: its default")
-    w("5·(n + Nc) + 20), the box solve by its two caps. No setting of the problem makes the rows solver run to its")
+    w("the box solve as the fallback. The rows solves share one budget, `max_row_iterations` ([solver] in the spec;")
+    w("derived: Nu·N + Nc): each gets what the ones before it left, and a spent budget sends the step to the box")
+    w("solve, which is capped by its own two caps. No setting of the problem makes the rows solver run to its")
     w("cap (it stops when no constraint is violated by more than its own feasibility tolerance), so the worst case is")
     w("measured in parts on the target, on the controller's own recorded run (holdfast-validate --target-vectors: the")
     w("scenario in which its rows decide, 200 samples, replayed in order), every 10th sample on the constrained path:")
-    w("`cap_box`, the step with every rows solve stopped at once (`max_row_iterations` = 1) and the box fallback at")
+    w("`cap_box`, the step with the hard rows solve stopped at once (`max_row_iterations` = 1) and the box fallback at")
     w("both caps (a tolerance no certificate reaches); each rows solve of that sample capped at 1, 2, …, the")
     w("difference between consecutive caps being the cost of one iteration at the active set it has there; and on")
     w("the first and last of those samples the full working set (the variables fixed at a point no face's optimum:")
     w("one box bound more per iteration up to all n; and with the first Nc variables free and every row an")
-    w("equality, rows entering as the set fills). At the caps = cap_box + Σ over the rows solves the step can run")
-    w("of (cap − the iterations cap_box ran) × the most expensive iteration measured (the relaxed solve, absent from")
-    w("cap_box, with its set-up). The second bound takes the most expensive iteration of the recorded QPs only.\n")
-    w("| target | controller | recorded run: median / max (path rows) | cap_box (max) | rows caps | most expensive iteration: recorded QPs | at a full working set |")
+    w("equality, rows entering as the set fills). At the caps = cap_box + the set-up and first iterations of every")
+    w("other rows solve the step can run (each capped at 1) + (the budget − the iterations cap_box ran) × the most")
+    w("expensive iteration measured in any of its rows solves. The second bound takes the most expensive iteration")
+    w("of the recorded QPs only.\n")
+    w("| target | controller | recorded run: median / max (path rows) | cap_box (max) | rows budget; box caps | most expensive iteration: recorded QPs | at a full working set |")
     w("|---|---|---:|---:|---|---|---|")
     for t, c in constrained:
         r = results[(t, c)]
@@ -348,13 +355,13 @@ def _rows_section(w, targets, results, constrained, sample_time):
         med = statistics.median(s["instructions"] for s in con) if con else None
         cmax = max((s["instructions"] for s in con), default=None)
         caps = rows["caps"]
-        cap_text = " / ".join(f"{n} {caps[n]}" for n in rows["solves"]) + f"; box {caps.get('box_newton')} / {caps.get('box_gradient')}"
+        cap_text = f"{caps['budget']} ({' + '.join(rows['solves'])}); box {caps.get('box_newton')} / {caps.get('box_gradient')}"
         it = lambda kind: "; ".join(f"{n} {_n(round(d[kind]['cost']))} (a = {d[kind]['active']})"
                                     for n, d in rows["per_iteration"].items() if d.get(kind)) or "–"
         w(f"| {targets[t].title} | {c} | {_n(None if med is None else int(med))} / {_n(cmax)} | {_n(rows['cap_box_max'])} | "
           f"{cap_text} | {it('recorded')} | {it('full')} |")
     w("")
-    w("| target | controller | at the caps: instructions (cap_box + rows solves) | [ms] | budget CPI [ms] | % of Ts | "
+    w("| target | controller | at the caps: instructions (cap_box + other solves' set-up + budget) | [ms] | budget CPI [ms] | % of Ts | "
       "recorded iterations only: instructions, budget CPI [ms] | budget [ms] | verdict | max_row_iterations within the budget "
       "(full / recorded) |")
     w("|---|---|---:|---:|---:|---:|---:|---:|---|---:|")

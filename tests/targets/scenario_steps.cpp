@@ -40,16 +40,17 @@
 // (hard), the soft QP over [U; s] when it has soft rows and the hard one did not finish (soft),
 // the plan of least violation when the hard rows have no common point with the box and it has
 // hard rows' slacks (relaxed); then, when none finished, the box-only solve as the fallback
-// (box). Each rows solve is capped by problem().max_row_iterations (0: SolveRowsQp's default
-// 5·(n + Nc) + 20, n = Nu·N or Nu·N + Ns), the box solve by its two caps.
+// (box). The rows solves share one budget, problem().max_row_iterations (0: 5·(Nu·N + Nc) + 20):
+// each gets what the ones before it left, a spent budget sends the step to the box solve, which
+// is capped by its own two caps.
 //
 // No setting of the problem makes the rows solver run to its cap (it stops when no constraint is
 // violated by more than its own feasibility tolerance, which the step does not expose), so the
 // worst case is measured in parts, each on the target, on the recorded steps of a closed-loop run:
 //   - set cap_box: MpcStep on a copy of problem() with max_row_iterations = 1 and a tolerance no
-//     certificate reaches: every rows solve the step runs stops at its first iteration (the soft
-//     and relaxed QPs after adding their slacks' lower bounds) and the box fallback runs to both
-//     of its caps: the step's fixed work, the rows solves' set-up and the box solve at its caps;
+//     certificate reaches: the hard rows solve stops at its first iteration, the budget is spent,
+//     and the box fallback runs to both of its caps: the step's fixed work, the hard solve's
+//     set-up and the box solve at its caps;
 //   - sets rows_hard, rows_soft, rows_relaxed: SolveRowsQp on each of the step's three rows QPs
 //     (formed as MpcStep forms them, from the step's own f, box and row bounds), with the cap at
 //     1, 2, … up to the iterations the solve takes: the difference between consecutive caps is
@@ -62,10 +63,10 @@
 //     free and every row an equality, rows enter as the set fills too. Iterations at active sets
 //     the recorded QPs do not reach.
 //   Large solves (more than kSweepAll iterations) are measured at pairs of caps (j, j + 1).
-// targets.py (rows_worst_case) composes the bound: cap_box + Σ over the rows solves the step can
-// run of (cap − the iterations cap_box already ran) × the most expensive iteration measured (the
-// relaxed solve, absent from cap_box, with its set-up too); and the same with the most expensive
-// iteration of the recorded QPs only. The measured solves use the controller's own data and the
+// targets.py (rows_worst_case) composes the bound: cap_box + the set-up and first iterations of
+// every other rows solve the step can run (each measured capped at 1) + (the budget − the
+// iterations cap_box already ran) × the most expensive iteration measured in any of its rows
+// solves; and the same with the most expensive iteration of the recorded QPs only. The measured solves use the controller's own data and the
 // SolveRowsQp of its sizes, the function its step calls (a template instantiated in the controller
 // library and in this image from the same header and flags; the linker keeps one copy).
 namespace holdfast::target_images {
@@ -91,9 +92,10 @@ struct RowsWorstCase {
   enum class Solve { kHard, kSoft, kRelaxed };
   static constexpr int kSweepAll = 100;  ///< solves of up to this many iterations: every cap measured
 
-  /// The cap of each rows solve (SolveRowsQp's default when max_row_iterations is 0).
+  /// The step's rows budget (MpcStep's default when max_row_iterations is 0): no rows solve of a
+  /// step runs more iterations than it.
   static int HardCap(const Problem& p) { return p.max_row_iterations > 0 ? p.max_row_iterations : 5 * (kNz + kNc) + 20; }
-  static int SoftCap(const Problem& p) { return p.max_row_iterations > 0 ? p.max_row_iterations : 5 * (kNzs + kNc) + 20; }
+  static int SoftCap(const Problem& p) { return HardCap(p); }
   /// Which rows solves the step can run (mpc_step.hpp): the soft one with soft rows, the relaxed
   /// one with hard rows' slacks.
   static bool RunsSoft(const Problem& p) { return kNs > 0 && p.num_soft_slacks > 0; }
@@ -152,7 +154,7 @@ struct RowsWorstCase {
     hf_stack_mark();
     if (solve == Solve::kHard) {
       // As the step's hard solve: a soft row's multiplier past its price ends it.
-      if constexpr (kNs > 0) settings.row_multiplier_limit = p.row_price;
+      if constexpr (kNs > 0) settings.row_multiplier_limit = p.row_multiplier_limit;
       const auto data = HardData(p);
       if (measure) hf_marker_begin();
       info = runtime::SolveRowsQp<Scalar, kNz, kNc>(data, linear, lb, ub, rl, ru, settings, hard_workspace, solution);
@@ -278,10 +280,10 @@ struct RowsWorstCase {
     return capped;
   }
 
-  /// "# rows_caps hard <cap> soft <cap|0> relaxed <cap|0>": the caps targets.py multiplies by.
+  /// "# rows_caps budget <B> hard <B> soft <B|0> relaxed <B|0> …": the step's rows budget (each solve at most it), the box caps.
   static void PrintCaps() {
     const Problem& p = D::problem();
-    Line().Text("# rows_caps hard ").Int(HardCap(p)).Text(" soft ").Int(RunsSoft(p) ? SoftCap(p) : 0).Text(" relaxed ")
+    Line().Text("# rows_caps budget ").Int(HardCap(p)).Text(" hard ").Int(HardCap(p)).Text(" soft ").Int(RunsSoft(p) ? SoftCap(p) : 0).Text(" relaxed ")
         .Int(RunsRelaxed(p) ? SoftCap(p) : 0).Text(" box_newton ").Int(p.max_newton_iterations).Text(" box_gradient ")
         .Int(p.max_gradient_iterations).Emit();
   }

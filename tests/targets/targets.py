@@ -311,13 +311,14 @@ ROWS_SETS = ("rows_hard", "rows_soft", "rows_relaxed", "rows_full_box", "rows_fu
 
 
 def rows_worst_case(steps, info):
-    """A constrained controller's worst case from its measured parts (scenario_steps.cpp, RowsWorstCase):
-    the step with every rows solve stopped at once and the box fallback at both caps (set cap_box), plus,
-    for every rows solve the step can run, (its cap - the iterations cap_box ran) times its most expensive
-    iteration; the relaxed solve (absent from cap_box) with its set-up. An iteration's cost is the difference
-    between the same solve capped at j + 1 and at j. Two figures: the most expensive iteration over the
-    recorded QPs and the full working sets (`bound`, the count at the caps), and over the recorded QPs only
-    (`bound_recorded`). None when the run has no rows measurements."""
+    """A constrained controller's worst case from its measured parts (scenario_steps.cpp, RowsWorstCase).
+    The step's rows solves share one budget B of iterations (caps["budget"]): the step with the hard solve
+    stopped at once and the box fallback at both caps (set cap_box), plus the set-up and first iterations of
+    every other rows solve the step can run (each measured capped at 1), plus (B - the iterations cap_box
+    ran) times the most expensive iteration of any of its rows solves. An iteration's cost is the
+    difference between the same solve capped at j + 1 and at j. Two figures: the most expensive iteration
+    over the recorded QPs and the full working sets (`bound`, the count at the caps), and over the recorded
+    QPs only (`bound_recorded`). None when the run has no rows measurements."""
     caps = info.get("rows_caps")
     # cap_box steps that reached the box fallback at its gradient cap (a hard QP that its first
     # iteration solves ends the step before the fallback)
@@ -363,24 +364,25 @@ def rows_worst_case(steps, info):
                 costs[solve] = max(found)
         per_step = []
         for k, box in cap_box.items():
-            base, setup = {}, 0
+            base, setup = {}, {}
             for solve, _ in solves:
                 first = runs.get((f"rows_{solve}", k, solve), {}).get(1)
                 if first is None:
                     break
                 base[solve] = first[0]  # iterations of the solve capped at 1 (the slacks' initial bounds too)
-                if solve == "relaxed":  # never in cap_box: its set-up and first iterations as measured
-                    setup = first[2]
+                setup[solve] = first[2]  # its instructions: set-up and those first iterations
             else:
-                per_step.append({"step": k, "cap_box": box["instructions"], "base": base, "relaxed_setup": setup})
+                per_step.append({"step": k, "cap_box": box["instructions"], "base": base, "setup": setup})
         if len(costs) < len(solves) or not per_step:
             result[figure] = None
             continue
         worst = None
+        dearest = max(costs.values())
         for e in per_step:
             parts = {"cap_box": e["cap_box"]}
-            for solve, cap in solves:
-                parts[solve] = round(max(cap - e["base"][solve], 0) * costs[solve] + (e["relaxed_setup"] if solve == "relaxed" else 0))
+            for solve, _ in solves[1:]:  # set-up and first iterations, beyond the hard solve's in cap_box
+                parts[solve] = e["setup"][solve]
+            parts["budget"] = round(max(caps["budget"] - e["base"]["hard"], 0) * dearest)
             total = sum(parts.values())
             if worst is None or total > worst["instructions"]:
                 worst = {"instructions": total, "step": e["step"], "parts": parts}
@@ -394,7 +396,7 @@ def rows_summary_lines(rows, t, sample_time):
     """Text lines of rows_worst_case() for the logs."""
     lines = []
     c = rows["caps"]
-    lines.append(f"  constrained worst case: caps hard {c['hard']}" + "".join(f", {n} {c[n]}" for n in ("soft", "relaxed") if c.get(n)) +
+    lines.append(f"  constrained worst case: rows budget {c['budget']} ({' + '.join(rows['solves'])})" +
                  f", box {c.get('box_newton')} Newton / {c.get('box_gradient')} gradient; cap_box (rows stopped at once, box fallback "
                  f"at its caps) max {rows['cap_box_max']}")
     for solve, d in rows["per_iteration"].items():

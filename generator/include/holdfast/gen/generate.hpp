@@ -36,6 +36,7 @@ struct GeneratedController {
   std::optional<ConstraintRows> constraints;    ///< when the spec has [[constraints]]
   std::string digest;                        ///< SHA-256 of the inputs (spec bytes, model, version)
   bool newton_cap_derived = false, gradient_cap_derived = false;  ///< caps derived from the problem (spec left them out)
+  bool row_budget_derived = false;  ///< spec.max_row_iterations derived (DerivedRowBudget)
   double float_rounding_floor = 0.0;         ///< float: estimate of the bound the certificate cannot go below [input units]
   /// Worst step at the caps, in Nz × Nz mat-vecs: 2 per active-set iteration (a column of H⁻¹
   /// and the factor update), 1 per gradient iteration, plus the step's fixed work.
@@ -47,6 +48,9 @@ struct GeneratedController {
 /// 80), gradient 3·√cond(H) (the accelerated method's iterations per error decade grow as
 /// √cond; at least 300): the runtime's defaults for the 60-variable thesis controller.
 int DerivedNewtonCap(int num_variables);
+/// The rows iterations of one constrained step in all when the spec leaves them out: Nu·N + Nc,
+/// room for a full working set and one drop per row (docs/spec.md, [solver]).
+int DerivedRowBudget(int num_variables, int num_rows);
 int DerivedGradientCap(double condition_number);
 
 /// The float rounding floor estimate of a float controller: u·cond(H)·‖Δ‖₂ with u = 2⁻²⁴ and Δ

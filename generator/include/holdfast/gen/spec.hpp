@@ -92,6 +92,9 @@ struct ControllerSpec {
 
   int max_newton_iterations = 0;     ///< solver cap, active-set (Newton) phase; kDerivedCap: Generate() derives it
   int max_gradient_iterations = 0;   ///< solver cap, accelerated projected-gradient phase; kDerivedCap: derived
+  /// With [[constraints]]: the rows iterations of one step in all (every rows solve of the step
+  /// together); kDerivedCap: Nu·N + the number of rows.
+  int max_row_iterations = 0;
   double tolerance = 0.0;            ///< solver termination: bound on |U − U*|₂ [input units]
   /// float only: generate even when the float rounding floor estimate exceeds the tolerance
   /// (steps near that floor then end at the caps or as kSolvedInaccurate; docs/spec.md).

@@ -103,6 +103,9 @@ struct StepInfo : SolveInfo {
   /// Constrained controllers: the largest slack of a soft row in the plan [row units]; 0 when
   /// every soft row holds (or there are none).
   double largest_slack{0.0};
+  /// Constrained controllers: the rows solves' iterations of this step in all, at most
+  /// MpcProblem::max_row_iterations (also counted in newton_iterations, with the box fallback's).
+  int row_iterations{0};
 };
 
 /// Largest accepted magnitude of any state, reference or preview entry (model units). Beyond
@@ -271,6 +274,10 @@ struct MpcProblem {
   // Soft rows (nullptr when Ns = 0): the QP in [U; s], Nzs = Nu·N + Ns, G_s = [G, ±E] (a soft
   // row's slack enters with + on its lower side, − on its upper side).
   const Scalar* row_price = nullptr;           ///< ρ of each row's slack (Nc), +infinity for a hard row
+  /// Largest multiplier of each row (Nc) in the QP with every row hard: ρ for a soft row (past it
+  /// the soft QP follows), the least-violation price for a hard row (past it the hard rows are
+  /// taken as not met together: the least-violation plan follows).
+  const Scalar* row_multiplier_limit = nullptr;
   const Scalar* slack_price = nullptr;         ///< ρ of each slack (Ns), QP units
   const Scalar* slack_upper = nullptr;         ///< largest slack (Ns)
   const Scalar* soft_row_matrix = nullptr;     ///< G_s (Nc × Nzs), row-major
@@ -280,7 +287,12 @@ struct MpcProblem {
   const Scalar* soft_hessian_inverse = nullptr;  ///< M_s = blkdiag(H⁻¹, 1/q)
   Scalar soft_eigenvalue_min = Scalar(0);      ///< ≤ λ_min(H_s)
   int num_soft_slacks = 0;                     ///< slacks [0, num_soft_slacks) are soft rows'; the rest hard rows'
-  int max_row_iterations = 0;                  ///< SolveRowsQp cap for either QP (0: its default, 5(n + Nc) + 20)
+  /// The rows iterations of one step in all, over its rows solves (every row hard, the soft QP, the
+  /// least-violation plan): each solve gets what the ones before it left, and a step whose budget
+  /// is spent takes the box-only solve (path rows_fallback). So the step's worst case is one
+  /// budget of iterations, not one per solve. 0: 5(Nu·N + Nc) + 20 (SolveRowsQp's default for
+  /// the QP in U). The generator emits [solver].max_row_iterations (derived: Nu·N + Nc).
+  int max_row_iterations = 0;
 };
 
 namespace detail {
@@ -694,8 +706,9 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
     //   min ½UᵀHU + fᵀU + ρᵀs + ½ sᵀ q s,  [lb; 0] ≤ [U; s] ≤ [ub; slack_upper].
     form_linear();
     RowsQpSettings<Scalar> rows_settings;
-    rows_settings.max_iterations = p.max_row_iterations;
-    if constexpr (Ns > 0) rows_settings.row_multiplier_limit = p.row_price;  // past ρ a soft row gives way
+    const int row_budget = p.max_row_iterations > 0 ? p.max_row_iterations : 5 * (Nz + Nc) + 20;
+    rows_settings.max_iterations = row_budget;
+    if constexpr (Ns > 0) rows_settings.row_multiplier_limit = p.row_multiplier_limit;  // past it a row gives way
     RowsQpData<Scalar, Nz, Nc> rows_data{};
     rows_data.hessian = p.hessian;
     rows_data.inverse_hessian = p.hessian_inverse;
@@ -733,7 +746,10 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
         for (int k = from; k < to; ++k) largest = w.soft_solution(Nz + k) > largest ? w.soft_solution(Nz + k) : largest;
         return largest;
       };
+      // Whether a rows solve can still run on what the earlier ones left of the step's budget.
+      const auto budget_left = [&]() { return iterations < row_budget; };
       const auto soft_solve = [&](bool relax) {
+        rows_settings.max_iterations = row_budget - iterations;
         w.soft_linear.template head<Nz>() = w.linear;
         w.soft_lower.template head<Nz>() = w.lower;
         w.soft_upper.template head<Nz>() = w.upper;
@@ -759,13 +775,19 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
         soft_ran = true;
       };
       // The hard solve stopped because a soft row's multiplier passed its price
-      // (row_multiplier_limit), or found no common point, or capped: soft rows give way.
+      // (row_multiplier_limit), or found no common point, or capped: soft rows give way. A hard
+      // row's multiplier past its least-violation price: the hard rows are taken as not met
+      // together, straight to the least-violation plan (which is the hard solve's plan when they
+      // are, exact penalty).
+      const bool hard_limited = rows.limited && !(p.row_price[rows.limited_row] < std::numeric_limits<Scalar>::infinity());
       rows_settings.row_multiplier_limit = nullptr;
-      if (!done && rows.status != SolveStatus::kInvalidInput && p.num_soft_slacks > 0) soft_solve(false);
+      if (!done && !hard_limited && rows.status != SolveStatus::kInvalidInput && p.num_soft_slacks > 0 && budget_left()) {
+        soft_solve(false);
+      }
       // The hard rows have no common point with the box (with the soft rows relaxed): the plan of
       // least violation.
-      if (!done && (rows.status == SolveStatus::kInfeasible || rows.status == SolveStatus::kSolvedInaccurate) &&
-          Ns > p.num_soft_slacks) {
+      if (!done && (rows.status == SolveStatus::kInfeasible || rows.status == SolveStatus::kSolvedInaccurate || hard_limited) &&
+          Ns > p.num_soft_slacks && budget_left()) {
         soft_solve(true);
         done = acceptable(rows);
         // The least-violation plan; a hard row's slack above the rounding level says the hard
@@ -779,6 +801,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
         info.largest_slack = static_cast<double>(largest_slack(0, p.num_soft_slacks));
       }
     }
+    info.row_iterations = iterations;
     if (done) {
       info.status = relaxed ? SolveStatus::kInfeasible : rows.status;
       info.newton_iterations = iterations;

@@ -98,6 +98,7 @@ struct RowsQpInfo {
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
   bool limited{false};     ///< stopped by RowsQpSettings::row_multiplier_limit
+  int limited_row{-1};     ///< the row whose multiplier passed its limit (when limited)
   /// No row violated at the returned point by more than √feasibility_tolerance times the box's
   /// size (1 + max |lb|, |ub|), as a distance: a solved-inaccurate result a controller may use
   /// (computed in Scalar, so a float caller needs no double arithmetic).
@@ -431,7 +432,7 @@ template <typename Scalar, int Nz, int Nc>
   // Decoupled variables (slacks) start on their lower bound: for n = e_i decoupled from the active
   // ones, Pᵀn = 0, the step is M_ii e_i and the Schur complement M_ii, so the optimum on the working
   // set moves x_i from −f_i/H_ii to lb_i with multiplier H_ii lb_i + f_i.
-  for (int i = Nz - data.decoupled_tail; i < Nz; ++i) {
+  for (int i = Nz - data.decoupled_tail; i < Nz && iterations < max_iterations; ++i) {
     const Scalar slope = data.hessian[static_cast<std::ptrdiff_t>(i) * Nz + i] * lower[i] + linear[i];
     if (!(slope >= Scalar(0))) continue;
     Scalar scale;
@@ -517,13 +518,14 @@ template <typename Scalar, int Nz, int Nc>
       for (int k = 0; k < a; ++k) w.multipliers(k) -= t * w.direction(k);
       pending += t;
       if (settings.row_multiplier_limit != nullptr) {
-        bool over = !Constraints::IsBox(p) && pending > settings.row_multiplier_limit[Constraints::Index(p)];
-        for (int k = 0; k < a && !over; ++k) {
+        int over = !Constraints::IsBox(p) && pending > settings.row_multiplier_limit[Constraints::Index(p)] ? Constraints::Index(p) : -1;
+        for (int k = 0; k < a && over < 0; ++k) {
           const int c = w.active_index[k];
-          over = !Constraints::IsBox(c) && w.multipliers(k) > settings.row_multiplier_limit[Constraints::Index(c)];
+          over = !Constraints::IsBox(c) && w.multipliers(k) > settings.row_multiplier_limit[Constraints::Index(c)] ? Constraints::Index(c) : -1;
         }
-        if (over) {
+        if (over >= 0) {
           info.limited = true;
+          info.limited_row = over;
           break;
         }
       }
