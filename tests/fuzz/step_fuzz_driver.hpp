@@ -344,9 +344,9 @@ CaseGenerator::Layout MakeLayout(const std::vector<StateRowByName>& rows) {
 
 /// Minimum shares (of the cases with the generated caps) on each path of a constrained step, and
 /// of capped steps with starved caps; about half the shares measured with these seeds. Since the
-/// rows solves share one budget per step (derived Nu·N + Nc), 17–29 % of these far-off states
-/// take the box-only solve (rows_fallback) with the generated caps, and a soft row gives way on
-/// 7–26 % (measured; 14–41 % with a cap per solve of 5(n + Nc) + 20).
+/// rows solves share one budget per step (derived Nu·N + Nc), 15–33 % of the cases with the
+/// generated caps (these far-off states) take the box-only solve (rows_fallback), and a soft row
+/// gives way on 4–8 % of all cases (measured with these seeds).
 struct RowsPathShares {
   double unconstrained, rows, fallback, relaxed, invalid, capped_when_starved;
   double slack;  ///< cases where a soft row gave way (StepInfo::largest_slack > 0)
