@@ -77,7 +77,8 @@ struct RowsQpData {
 
 template <typename Scalar>
 struct RowsQpSettings {
-  /// Adds plus drops; 0 (the default): derived from the size, 5·(Nz + Nc) + 20 (a second reading
+  /// Adds plus drops plus skipped dependent candidates (each costs about an add, so the cap bounds
+  /// the work); 0 (the default): derived from the size, 5·(Nz + Nc) + 20 (a second reading
   /// found random Nz = 60, Nc = 40 instances needing up to 348).
   int max_iterations = 0;
   /// Largest violation of a constraint the active set leaves, relative: (b − nᵀU) / (‖n‖ + |b|).
@@ -93,7 +94,7 @@ struct RowsQpSettings {
 
 struct RowsQpInfo {
   SolveStatus status{SolveStatus::kInvalidInput};
-  int iterations{0};       ///< adds plus drops
+  int iterations{0};       ///< adds plus drops plus skipped dependent candidates
   int active{0};           ///< active constraints at the end (box and rows)
   double violation{0.0};   ///< largest constraint violation at the returned point, as a distance in U
   double multiplier{0.0};  ///< largest multiplier of the active set
@@ -504,6 +505,7 @@ template <typename Scalar, int Nz, int Nc>
         if (pending == Scalar(0) && relative(p, violation) <= Scalar(1000) * settings.feasibility_tolerance) {
           w.is_active[p] = 2;
           skipped = true;
+          ++iterations;  // it cost a prepare and a recheck: counted, so the cap bounds the work
           break;
         }
         infeasible = true;
