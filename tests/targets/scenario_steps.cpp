@@ -92,10 +92,9 @@ struct RowsWorstCase {
   enum class Solve { kHard, kSoft, kRelaxed };
   static constexpr int kSweepAll = 100;  ///< solves of up to this many iterations: every cap measured
 
-  /// The step's rows budget (MpcStep's default when max_row_iterations is 0): no rows solve of a
-  /// step runs more iterations than it.
-  static int HardCap(const Problem& p) { return p.max_row_iterations > 0 ? p.max_row_iterations : 5 * (kNz + kNc) + 20; }
-  static int SoftCap(const Problem& p) { return HardCap(p); }
+  /// The step's rows budget (MpcStep's default when max_row_iterations is 0), shared by its rows
+  /// solves: none of them runs more iterations than it.
+  static int Budget(const Problem& p) { return p.max_row_iterations > 0 ? p.max_row_iterations : 5 * (kNz + kNc) + 20; }
   /// Which rows solves the step can run (mpc_step.hpp): the soft one with soft rows, the relaxed
   /// one with hard rows' slacks.
   static bool RunsSoft(const Problem& p) { return kNs > 0 && p.num_soft_slacks > 0; }
@@ -225,7 +224,7 @@ struct RowsWorstCase {
   static void FullWorkingSet(const Problem& p, const typename D::Workspace& w, long step, Solve solve) {
     constexpr Scalar kInfinity = std::numeric_limits<Scalar>::infinity();
     const int n = solve == Solve::kHard ? kNz : kNzs;
-    const int cap = solve == Solve::kHard ? HardCap(p) : SoftCap(p);
+    const int cap = Budget(p);
     Form(p, w, solve);
     const runtime::RowsQpInfo solved = Measured(p, solve, cap, lower, upper, w.row_lower_now.data(), w.row_upper_now.data(), false);
     if (solved.status == runtime::SolveStatus::kInvalidInput) return;
@@ -259,7 +258,7 @@ struct RowsWorstCase {
     for (const Solve solve : solves) {
       if ((solve == Solve::kSoft && !RunsSoft(p)) || (solve == Solve::kRelaxed && !RunsRelaxed(p))) continue;
       Form(p, w, solve);
-      Sweep(p, step, solve, SetName(solve), solve == Solve::kHard ? HardCap(p) : SoftCap(p), lower, upper, w.row_lower_now.data(),
+      Sweep(p, step, solve, SetName(solve), Budget(p), lower, upper, w.row_lower_now.data(),
             w.row_upper_now.data());
     }
   }
@@ -280,11 +279,12 @@ struct RowsWorstCase {
     return capped;
   }
 
-  /// "# rows_caps budget <B> hard <B> soft <B|0> relaxed <B|0> …": the step's rows budget (each solve at most it), the box caps.
+  /// "# rows_caps budget <B> soft <1|0> relaxed <1|0> box_newton <n> box_gradient <n>": the step's
+  /// rows budget, which rows solves besides the hard one it can run, the box fallback's caps.
   static void PrintCaps() {
     const Problem& p = D::problem();
-    Line().Text("# rows_caps budget ").Int(HardCap(p)).Text(" hard ").Int(HardCap(p)).Text(" soft ").Int(RunsSoft(p) ? SoftCap(p) : 0).Text(" relaxed ")
-        .Int(RunsRelaxed(p) ? SoftCap(p) : 0).Text(" box_newton ").Int(p.max_newton_iterations).Text(" box_gradient ")
+    Line().Text("# rows_caps budget ").Int(Budget(p)).Text(" soft ").Int(RunsSoft(p) ? 1 : 0).Text(" relaxed ")
+        .Int(RunsRelaxed(p) ? 1 : 0).Text(" box_newton ").Int(p.max_newton_iterations).Text(" box_gradient ")
         .Int(p.max_gradient_iterations).Emit();
   }
 };

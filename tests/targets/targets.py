@@ -349,23 +349,23 @@ def rows_worst_case(steps, info):
             best = per_iteration.get((solve, kind))
             if best is None or cost > best["cost"]:
                 per_iteration[(solve, kind)] = {"cost": cost, "active": active, "where": f"{group} {k} iteration {it1}"}
-    solves = [("hard", caps["hard"])] + [(n, caps[n]) for n in ("soft", "relaxed") if caps.get(n)]
+    solves = ["hard"] + [n for n in ("soft", "relaxed") if caps.get(n)]
     result = {"caps": caps, "cap_box_max": max(s["instructions"] for s in cap_box.values()), "per_iteration": {},
-              "solves": [n for n, _ in solves]}
-    for solve, _ in solves:
+              "solves": solves}
+    for solve in solves:
         rec = per_iteration.get((solve, "recorded"))
         full = per_iteration.get((solve, "full"))
         result["per_iteration"][solve] = {"recorded": rec, "full": full}
     for figure, kinds in (("bound", ("recorded", "full")), ("bound_recorded", ("recorded",))):
         costs = {}
-        for solve, _ in solves:
+        for solve in solves:
             found = [per_iteration[(solve, kind)]["cost"] for kind in kinds if (solve, kind) in per_iteration]
             if found:
                 costs[solve] = max(found)
         per_step = []
         for k, box in cap_box.items():
             base, setup = {}, {}
-            for solve, _ in solves:
+            for solve in solves:
                 first = runs.get((f"rows_{solve}", k, solve), {}).get(1)
                 if first is None:
                     break
@@ -380,7 +380,7 @@ def rows_worst_case(steps, info):
         dearest = max(costs.values())
         for e in per_step:
             parts = {"cap_box": e["cap_box"]}
-            for solve, _ in solves[1:]:  # set-up and first iterations, beyond the hard solve's in cap_box
+            for solve in solves[1:]:  # set-up and first iterations, beyond the hard solve's in cap_box
                 parts[solve] = e["setup"][solve]
             parts["budget"] = round(max(caps["budget"] - e["base"]["hard"], 0) * dearest)
             total = sum(parts.values())

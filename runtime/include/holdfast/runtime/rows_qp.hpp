@@ -55,6 +55,7 @@
 
 #include "holdfast/runtime/box_qp_types.hpp"
 #include "holdfast/runtime/dense_cholesky.hpp"
+#include "holdfast/runtime/detail/column_kernels.hpp"
 #include "holdfast/runtime/status.hpp"
 
 namespace holdfast::runtime {
@@ -177,16 +178,13 @@ struct RowsQpConstraints {
   const Scalar* MColumn(int c) const noexcept {
     return (IsBox(c) ? m : mg) + static_cast<std::ptrdiff_t>(Index(c)) * Nz;
   }
+  /// g_iᵀ v.
   Scalar RowDot(int i, const Scalar* v) const noexcept {
     Scalar s = Scalar(0);
     const Scalar* gi = g + static_cast<std::ptrdiff_t>(i) * Nz;
     for (int k = 0; k < Nz; ++k) s += gi[k] * v[k];
     return s;
   }
-  /// nᵀ v without the sign: v_i or g_iᵀv.
-  Scalar UnsignedDot(int c, const Scalar* v) const noexcept { return IsBox(c) ? v[Index(c)] : RowDot(Index(c), v); }
-  /// nᵀ v.
-  Scalar NormalDot(int c, const Scalar* v) const noexcept { return Sign(c) * UnsignedDot(c, v); }
 };
 
 }  // namespace detail
@@ -311,8 +309,8 @@ template <typename Scalar, int Nz, int Nc>
   // For candidate c: row = Pᵀn (a row of P for a box bound, of G P for a row: no dot products),
   // direction = T row (the active multipliers' rate, negated), step = M n − P row and row_step =
   // G step = G M n − (G P) row (G M n a row of M Gᵀ or a column of G M Gᵀ, offline), so the row
-  // values follow the iterate in Nc·a instead of Nc·Nz multiply-adds. All as axpys, four columns
-  // per pass, sums taken k = 0, 1, 2, … (as box_qp_active_set.hpp). Returns the Schur complement
+  // values follow the iterate in Nc·a instead of Nc·Nz multiply-adds. The products are the box
+  // solver's kernels (detail/column_kernels.hpp), sums taken k = 0, 1, 2, …. Returns the Schur complement
   // nᵀMn − ‖row‖² (= nᵀ step) and nᵀMn in `nmn`.
   const auto prepare = [&](int c, Scalar& nmn) -> Scalar {
     const int a = w.num_active;
@@ -332,43 +330,10 @@ template <typename Scalar, int Nz, int Nc>
         row_norm2 += rk * rk;
       }
     }
-    for (int i = 0; i < a; ++i) direction[i] = Scalar(0);
-    {
-      int k = 0;
-      for (; k + 4 <= a; k += 4) {
-        const Scalar* const t0 = w.inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
-        const Scalar* const t1 = t0 + Nz;
-        const Scalar* const t2 = t1 + Nz;
-        const Scalar* const t3 = t2 + Nz;
-        const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
-        // Rows ≥ k + 4 of these columns are exact zeros (T upper triangular).
-        for (int i = 0; i < k + 4; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
-      }
-      for (; k < a; ++k) {
-        const Scalar* const tk = w.inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
-        const Scalar rk = row[k];
-        for (int i = 0; i <= k; ++i) direction[i] += rk * tk[i];
-      }
-    }
-    const auto axpys = [a, row](Scalar* y, const Scalar* columns, int n, std::ptrdiff_t ld) {
-      int k = 0;
-      for (; k + 4 <= a; k += 4) {
-        const Scalar* const p0 = columns + static_cast<std::ptrdiff_t>(k) * ld;
-        const Scalar* const p1 = p0 + ld;
-        const Scalar* const p2 = p1 + ld;
-        const Scalar* const p3 = p2 + ld;
-        const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
-        for (int i = 0; i < n; ++i) y[i] = y[i] - r0 * p0[i] - r1 * p1[i] - r2 * p2[i] - r3 * p3[i];
-      }
-      for (; k < a; ++k) {
-        const Scalar* const pk = columns + static_cast<std::ptrdiff_t>(k) * ld;
-        const Scalar rk = row[k];
-        for (int i = 0; i < n; ++i) y[i] -= rk * pk[i];
-      }
-    };
+    detail::UpperTriangularTimes(w.inverse_factor, Nz, row, a, direction);
     const Scalar* const mn = cons.MColumn(c);
     for (int i = 0; i < Nz; ++i) step[i] = sign * mn[i];
-    axpys(step, w.basis, Nz, Nz);
+    detail::SubtractColumnsTimes(w.basis, Nz, Nz, row, a, step);
     if constexpr (Nc > 0) {
       if (box) {
         for (int i = 0; i < Nc; ++i) w.row_step[i] = sign * data.inverse_hessian_rows[static_cast<std::ptrdiff_t>(i) * Nz + index];
@@ -376,7 +341,7 @@ template <typename Scalar, int Nz, int Nc>
         const Scalar* const gram = data.row_gram + static_cast<std::ptrdiff_t>(index) * Nc;
         for (int i = 0; i < Nc; ++i) w.row_step[i] = sign * gram[i];
       }
-      axpys(w.row_step, w.row_basis, Nc, Nc);
+      detail::SubtractColumnsTimes(w.row_basis, Nc, Nc, row, a, w.row_step);
     }
     nmn = box ? mn[index] : data.row_gram[static_cast<std::ptrdiff_t>(index) * (Nc + 1)];  // n = ±e_i or ±g_i: the signs cancel
     return nmn - row_norm2;

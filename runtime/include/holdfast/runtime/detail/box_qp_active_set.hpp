@@ -21,6 +21,7 @@
 
 #include "holdfast/runtime/box_qp_types.hpp"
 #include "holdfast/runtime/dense_cholesky.hpp"
+#include "holdfast/runtime/detail/column_kernels.hpp"
 #include "holdfast/runtime/detail/box_qp_certificate.hpp"
 #include "holdfast/runtime/status.hpp"
 
@@ -197,46 +198,11 @@ Scalar PrepareColumn(const BoxQpData<Scalar, Nz>& data, int j, BoxQpWorkspace<Sc
     row[k] = basis[static_cast<std::ptrdiff_t>(k) * Nz + j];
     row_norm += row[k] * row[k];
   }
-  // z = T r over the leading a×a block (its strict lower triangle holds exact zeros), as axpys
-  // of equal length a, four columns per pass; every sum runs k = 0, 1, 2, … whatever the SIMD
-  // width, so scalar and vector builds agree bit for bit.
-  for (int i = 0; i < a; ++i) direction[i] = Scalar(0);
-  {
-    int k = 0;
-    for (; k + 4 <= a; k += 4) {
-      const Scalar* const t0 = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
-      const Scalar* const t1 = t0 + Nz;
-      const Scalar* const t2 = t1 + Nz;
-      const Scalar* const t3 = t2 + Nz;
-      const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
-      // Rows ≥ k + 4 of these columns are exact zeros (T is upper triangular): skipping them
-      // changes no bit of the result and halves the work.
-      for (int i = 0; i < k + 4; ++i) direction[i] = direction[i] + r0 * t0[i] + r1 * t1[i] + r2 * t2[i] + r3 * t3[i];
-    }
-    for (; k < a; ++k) {
-      const Scalar* const tk = inverse_factor + static_cast<std::ptrdiff_t>(k) * Nz;
-      const Scalar rk = row[k];
-      for (int i = 0; i <= k; ++i) direction[i] += rk * tk[i];
-    }
-  }
-  // s = M_{:,j} − P r: fixed-length (Nz) axpys, four columns per pass over s; the sums are still
-  // taken left to right, k = 0, 1, 2, …
+  // z = T r, then s = M_{:,j} − P r (column_kernels.hpp: axpys, sums left to right).
+  UpperTriangularTimes(inverse_factor, Nz, row, a, direction);
   const Scalar* const m_j = data.inverse_hessian.data() + static_cast<std::ptrdiff_t>(j) * Nz;
   for (int i = 0; i < Nz; ++i) step[i] = m_j[i];
-  int k = 0;
-  for (; k + 4 <= a; k += 4) {
-    const Scalar* const p0 = basis + static_cast<std::ptrdiff_t>(k) * Nz;
-    const Scalar* const p1 = p0 + Nz;
-    const Scalar* const p2 = p1 + Nz;
-    const Scalar* const p3 = p2 + Nz;
-    const Scalar r0 = row[k], r1 = row[k + 1], r2 = row[k + 2], r3 = row[k + 3];
-    for (int i = 0; i < Nz; ++i) step[i] = step[i] - r0 * p0[i] - r1 * p1[i] - r2 * p2[i] - r3 * p3[i];
-  }
-  for (; k < a; ++k) {
-    const Scalar* const pk = basis + static_cast<std::ptrdiff_t>(k) * Nz;
-    const Scalar rk = row[k];
-    for (int i = 0; i < Nz; ++i) step[i] -= rk * pk[i];
-  }
+  SubtractColumnsTimes(basis, Nz, Nz, row, a, step);
   return data.inverse_hessian(j, j) - row_norm;
 }
 
