@@ -13,6 +13,20 @@
 namespace holdfast::gen {
 namespace {
 
+/// Put before a source's first #include (the pragma must precede the intrinsics headers that Eigen
+/// pulls in). GCC 12's AVX-512 intrinsics fill the unused lanes from _mm512_undefined_pd(), a
+/// self-initialised variable, and GCC 12.1 and 12.2 (Debian 12's) report it as -Wmaybe-uninitialized /
+/// -Wuninitialized wherever Eigen's packet min/max or extracts of a fixed-size vector inline (GCC
+/// bug 105593): about 150 false warnings for the BlueROV2 controller under -march=native on an
+/// AVX-512 machine, which a consumer's -Werror turns into a failed build. Silenced for that
+/// compiler and instruction set only, for the generated file only.
+constexpr const char* kAvx512WarningGuard =
+    "\n// GCC 12.1/12.2 with AVX-512: false -Wmaybe-uninitialized from its own intrinsics headers (GCC bug 105593).\n"
+    "#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12 && __GNUC_MINOR__ < 3 && defined(__AVX512F__)\n"
+    "#pragma GCC diagnostic ignored \"-Wmaybe-uninitialized\"\n"
+    "#pragma GCC diagnostic ignored \"-Wuninitialized\"\n"
+    "#endif\n\n";
+
 std::string AsFloatingLiteral(std::string text) {
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text;
@@ -402,6 +416,7 @@ class Emitter {
     const auto& qp = c_.stored;  // the data as stored in the controller's scalar
     const int nz = qp.horizon * qp.num_inputs;
     std::string out = Banner();
+    out += kAvx512WarningGuard;
     out += fmt::format("#include \"{0}/{0}.hpp\"\n\n#include <iterator>\n{1}\n", g_.spec.name, g_.constraints ? "#include <limits>\n" : "");
     out += fmt::format("namespace {} {{\nnamespace {{\n\n", g_.spec.cpp_namespace);
     Array(out, "kOperatingState", g_.spec.operating_state.transpose(), "Linearisation point x_p [state units].");

@@ -34,10 +34,24 @@ if(HOLDFAST_COMPILE_CHECKS)
       add_dependencies(holdfast_generated_tests ${name})
       math(EXPR holdfast_layout_index "${holdfast_layout_index} + 1")
     endforeach()
+
+    # A consumer compiling the generated sources with -Wall -Wextra -Werror on an AVX-512 machine
+    # (-march=native) gets no warning (GCC 12's false -Wmaybe-uninitialized from its AVX-512
+    # intrinsics is silenced in the emitted .cpp, emit.cpp kAvx512WarningGuard). The BlueROV2
+    # controller (80 variables) raised about 150 of them before.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      add_library(holdfast_avx512_consumer_check OBJECT
+                  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy/bluerov2_heavy.cpp
+                  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy_arm_envelope/bluerov2_heavy_arm_envelope.cpp)
+      target_link_libraries(holdfast_avx512_consumer_check PRIVATE holdfast::runtime)
+      target_include_directories(holdfast_avx512_consumer_check PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+      target_compile_options(holdfast_avx512_consumer_check PRIVATE -march=skylake-avx512 -Wall -Wextra -Werror)
+      add_dependencies(holdfast_generated_tests holdfast_avx512_consumer_check)
+    endif()
   endif()
 endif()
 
-# holdfast_add_generated_test(<executable> <folder> <source> <macro>): every <folder>/*.toml
+# holdfast_add_generated_test(<executable> <folder> <source> <macro> [RELEASE_RUN]): every <folder>/*.toml
 # generated at build time with holdfast_add_controller (so the in-project function is tested
 # too) and linked into one test executable, which includes <folder>_controllers.hpp (written
 # here: the controllers' headers and <macro>(X), X applied to each Descriptor).
