@@ -3,6 +3,7 @@
 add_library(holdfast_generator STATIC
   src/condense.cpp
   src/constraints.cpp
+  src/box_qp_offline.cpp
   src/discretize.cpp
   src/emit.cpp
   src/estimator_design.cpp

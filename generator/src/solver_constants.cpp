@@ -10,31 +10,9 @@
 #include <fmt/format.h>
 
 #include "holdfast/runtime/mpc_step.hpp"
+#include "scalar_rounding.hpp"
 
 namespace holdfast::gen {
-namespace {
-
-/// The largest value of the scalar that is ≤ v (float: round down; double: v itself).
-double DownTo(double v, bool is_float) {
-  if (!is_float) return v;
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return static_cast<double>(f);
-}
-
-/// The smallest value of the scalar that is ≥ v.
-double UpTo(double v, bool is_float) {
-  if (!is_float) return v;
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return static_cast<double>(f);
-}
-
-Eigen::MatrixXd Stored(const Eigen::MatrixXd& m, bool is_float) {
-  return is_float ? Eigen::MatrixXd(m.cast<float>().cast<double>()) : m;
-}
-
-}  // namespace
 
 SolverConstants ComputeSolverConstants(const CondensedQp& qp, ScalarType scalar, int num_estimated) {
   static_assert(std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits,
@@ -45,12 +23,12 @@ SolverConstants ComputeSolverConstants(const CondensedQp& qp, ScalarType scalar,
   SolverConstants c;
   c.stored = qp;
   CondensedQp& s = c.stored;
-  s.hessian = Stored(qp.hessian, is_float);
-  s.state_map = Stored(qp.state_map, is_float);
-  s.reference_map = Stored(qp.reference_map, is_float);
-  s.preview_map = Stored(qp.preview_map, is_float);
-  s.disturbance_map = Stored(qp.disturbance_map, is_float);
-  s.constant_term = Stored(qp.constant_term, is_float);
+  s.hessian = StoredInScalar(qp.hessian, is_float);
+  s.state_map = StoredInScalar(qp.state_map, is_float);
+  s.reference_map = StoredInScalar(qp.reference_map, is_float);
+  s.preview_map = StoredInScalar(qp.preview_map, is_float);
+  s.disturbance_map = StoredInScalar(qp.disturbance_map, is_float);
+  s.constant_term = StoredInScalar(qp.constant_term, is_float);
   const int nz = static_cast<int>(s.hessian.rows());
 
   if (is_float) {
@@ -72,19 +50,9 @@ SolverConstants ComputeSolverConstants(const CondensedQp& qp, ScalarType scalar,
   }
   // The same relative 1e-9 as always (a rigorous margin over the eigensolver's error), then
   // outwards into the scalar.
-  c.eigenvalue_min = DownTo(s.eigenvalue_min * (1.0 - 1e-9), is_float);
-  c.eigenvalue_max = UpTo(s.eigenvalue_max * (1.0 + 1e-9), is_float);
-  {
-    long double largest = 0.0L;
-    for (int i = 0; i < nz; ++i) {
-      long double sum = 0.0L;
-      for (int j = 0; j < nz; ++j) sum += std::fabs(static_cast<long double>(s.hessian(i, j)));
-      largest = std::max(largest, sum);
-    }
-    double norm = static_cast<double>(largest);
-    if (static_cast<long double>(norm) < largest) norm = std::nextafter(norm, std::numeric_limits<double>::infinity());
-    c.hessian_norm = UpTo(norm, is_float);
-  }
+  c.eigenvalue_min = RoundDownTo(s.eigenvalue_min * (1.0 - 1e-9), is_float);
+  c.eigenvalue_max = RoundUpTo(s.eigenvalue_max * (1.0 + 1e-9), is_float);
+  c.hessian_norm = RowSumNormUpTo(s.hessian, is_float);
 
   c.unconstrained = ComputeUnconstrainedMap(s, unit_roundoff);
 
@@ -95,14 +63,14 @@ SolverConstants ComputeSolverConstants(const CondensedQp& qp, ScalarType scalar,
   const int m = 2 * nx + nw + nd;
   const double gamma = (m + 2) * unit_roundoff / (1.0 - (m + 2) * unit_roundoff);
   const auto column_bound = [&](const Eigen::MatrixXd& matrix, int col) {
-    return UpTo(gamma * matrix.col(col).cwiseAbs().maxCoeff() * (1.0 + 1e-6), is_float);
+    return RoundUpTo(gamma * matrix.col(col).cwiseAbs().maxCoeff() * (1.0 + 1e-6), is_float);
   };
   c.linear_term_column_error.resize(m);
   for (int j = 0; j < nx; ++j) c.linear_term_column_error(j) = column_bound(s.state_map, j);
   for (int j = 0; j < nx; ++j) c.linear_term_column_error(nx + j) = column_bound(s.reference_map, j);
   for (int j = 0; j < nw; ++j) c.linear_term_column_error(2 * nx + j) = column_bound(s.preview_map, j);
   for (int j = 0; j < nd; ++j) c.linear_term_column_error(2 * nx + nw + j) = column_bound(s.disturbance_map, j);
-  c.linear_term_constant_error = UpTo(gamma * s.constant_term.cwiseAbs().maxCoeff() * (1.0 + 1e-6), is_float);
+  c.linear_term_constant_error = RoundUpTo(gamma * s.constant_term.cwiseAbs().maxCoeff() * (1.0 + 1e-6), is_float);
 
   c.workspace_bytes = runtime::MpcWorkspaceBytes(s.num_states, s.num_inputs, s.num_previewed, s.horizon, num_estimated,
                                                  is_float ? sizeof(float) : sizeof(double));
