@@ -1,7 +1,9 @@
 // Each solver phase reached and shown to do its job: the Phase 1 refinement, the face solve after
 // a Phase 2 cap, Phase 3's face solves, the skip of a numerically dependent bound, the rounding
 // term of the double certificate, and sizes beyond Eigen's stack-allocation limit.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -258,6 +260,92 @@ TEST_CASE("SolveBoxQp: 240 variables (the generator's limit) in double and float
   CHECK(float_info.status == SolveStatus::kConverged);
   CHECK((uf.cast<double>() - qp->solution).norm() <= 5e-2);  // float: ≈ κ·ε_f·‖U‖ (docs/solver.md §6)
   CHECK(sizeof(BoxQpWorkspace<double, 240>) == BoxQpWorkspaceBytes(240, sizeof(double)));
+}
+
+// SolveInfo::phase is the last phase that ran, warm_face_accepted whether Phase 2a's guess was
+// the optimal face. One instance per phase, and the counters that go with it.
+TEST_CASE("SolveInfo: phase and warm_face_accepted name the phase that ended each solve") {
+  const auto data = ThesisData();
+  auto workspace = std::make_unique<BoxQpWorkspace<double, 60>>();
+  qp_data::Vector u;
+  const auto solve = [&](const qp_data::QpInstance& qp, const double* warm, const BoxQpSettings<double>& settings) {
+    const SolveInfo info = SolveBoxQp<double, 60>(data, qp.linear, qp.lower, qp.upper, WarmStart<double, 60>(warm),
+                                                  settings, *workspace, u);
+    CHECK(info.status != SolveStatus::kInvalidInput);
+    if (info.status == SolveStatus::kConverged) CHECK((u - qp.solution).norm() <= info.optimality + kInstanceError);
+    return info;
+  };
+  int unconstrained = 0, warm_accepted = 0, warm_rejected = 0, dual = 0, after_cap = 0, projection = 0, gradient = 0;
+  for (const auto& qp : Instances()) {
+    CAPTURE(qp.name);
+    const SolveInfo cold = solve(qp, nullptr, BoxQpSettings<double>{});
+    CHECK_FALSE(cold.warm_face_accepted);
+    if (qp.num_active == 0) {
+      CHECK(cold.phase == SolvePhase::kUnconstrained);
+      CHECK(cold.newton_iterations == 0);
+      ++unconstrained;
+      continue;
+    }
+    CHECK(cold.phase == SolvePhase::kDualActiveSet);
+    CHECK(cold.newton_iterations > 0);
+    ++dual;
+    // The exact solution as the guess: its face is the optimal one. Phase 2a solves a face whose
+    // block (the smaller of its active and free sets, box_qp_face.hpp) is at most Nz/3 = 20;
+    // beyond, the guess is not tried and Phase 2b runs.
+    const SolveInfo exact = solve(qp, qp.solution.data(), BoxQpSettings<double>{});
+    if (std::min(qp.num_active, 60 - qp.num_active) <= 20) {
+      CHECK(exact.phase == SolvePhase::kWarmFace);
+      CHECK(exact.warm_face_accepted);
+      CHECK(exact.newton_iterations == 0);
+      ++warm_accepted;
+    } else {
+      CHECK(exact.phase == SolvePhase::kDualActiveSet);
+      CHECK_FALSE(exact.warm_face_accepted);
+    }
+    // Every variable at its upper bound: a wrong face, so Phase 2b finishes from the empty set.
+    const qp_data::Vector wrong = qp.upper;
+    const SolveInfo rejected = solve(qp, wrong.data(), BoxQpSettings<double>{});
+    CHECK(rejected.phase == SolvePhase::kDualActiveSet);
+    CHECK_FALSE(rejected.warm_face_accepted);
+    CHECK(rejected.newton_iterations == cold.newton_iterations);
+    ++warm_rejected;
+    if (cold.newton_iterations >= 2) {
+      BoxQpSettings<double> capped;
+      capped.max_newton_iterations = 1;
+      const SolveInfo info = solve(qp, nullptr, capped);
+      // One short of the set: the face of the last point is solved; if that fails, Phase 3.
+      CHECK((info.phase == SolvePhase::kFaceAfterCap || info.phase == SolvePhase::kFastGradient));
+      CHECK(info.newton_iterations == 1);
+      CHECK(info.face_solves >= 1);
+      after_cap += info.phase == SolvePhase::kFaceAfterCap;
+      gradient += info.phase == SolvePhase::kFastGradient;
+    }
+    BoxQpSettings<double> no_newton;
+    no_newton.max_newton_iterations = 0;
+    const SolveInfo info = solve(qp, nullptr, no_newton);
+    CHECK((info.phase == SolvePhase::kProjection || info.phase == SolvePhase::kFastGradient));
+    CHECK(info.newton_iterations == 0);
+    CHECK((info.phase == SolvePhase::kFastGradient) == (info.gradient_iterations > 0));
+    projection += info.phase == SolvePhase::kProjection;
+    gradient += info.phase == SolvePhase::kFastGradient;
+  }
+  MESSAGE("phases: unconstrained ", unconstrained, ", dual active set ", dual, ", warm face accepted ", warm_accepted,
+          " / rejected ", warm_rejected, ", face after a cap of 1 ", after_cap, ", projection ", projection,
+          ", fast gradient ", gradient);
+  CHECK(unconstrained > 0);
+  CHECK(warm_accepted > 0);
+  CHECK(after_cap > 0);
+  CHECK(gradient > 0);
+  // Invalid input: no phase ran.
+  const auto& qp = Instances().front();
+  qp_data::Vector bad = qp.linear;
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
+  const SolveInfo invalid = SolveBoxQp<double, 60>(data, bad, qp.lower, qp.upper, nullptr, BoxQpSettings<double>{},
+                                                   *workspace, u);
+  CHECK(invalid.status == SolveStatus::kInvalidInput);
+  CHECK(invalid.phase == SolvePhase::kNone);
+  CHECK_FALSE(invalid.warm_face_accepted);
+  CHECK(std::string(ToString(SolvePhase::kWarmFace)) == "warm_face");
 }
 
 }  // namespace

@@ -182,6 +182,7 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
   w.best_bound = kInfinity;
   PhaseResult result = PhaseResult::kNotCertified;
   if (inside) {
+    info.phase = SolvePhase::kUnconstrained;
     w.face_solution = w.unconstrained;
     Certificate<Scalar> c = Certify<Scalar, Nz>(data, allowance, f, w.face_solution, lb, ub, tol, w.face_gradient, w);
     ConsiderBest<Scalar, Nz>(w.face_solution, c, w);
@@ -199,13 +200,17 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
     // Only while the block is small (≤ Nz/3): a wrong guess then costs ≈ 3 mat-vecs, where a
     // mid-size face would cost as much as the dual active set itself.
     if (warm_start != nullptr) {
+      info.phase = SolvePhase::kWarmFace;
       result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz / 3, 1, FaceMiss::kDiscard, w, info);
+      info.warm_face_accepted = result == PhaseResult::kCertified;
     }
     if (result != PhaseResult::kCertified && settings.max_newton_iterations > 0) {
       // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
       // set instead was measured slower on every recovery instance (docs/solver.md §4).
+      info.phase = SolvePhase::kDualActiveSet;
       result = RunDualActiveSet<Scalar, Nz>(data, allowance, f, lb, ub, tol, settings.max_newton_iterations, w, info);
       if (result == PhaseResult::kCapped) {
+        info.phase = SolvePhase::kFaceAfterCap;
         // Out of budget: the face the last point is on is usually the optimal one or close.
         SidesFromPoint<Scalar, Nz>(w.face_solution.data(), lb, ub, w.side);
         result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz, settings.newton_attempt_solves,
@@ -215,6 +220,7 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
   }
   if (result != PhaseResult::kCertified && !(w.best_bound < kInfinity)) {
     // Phase 2 did not run (Newton cap 0) or broke down: start Phase 3 from a certified projection.
+    info.phase = SolvePhase::kProjection;
     if (warm_start != nullptr) {
       w.face_solution = ConstView<Scalar, Nz>(warm_start).cwiseMax(lb).cwiseMin(ub);
     } else {
@@ -225,6 +231,7 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
     if (c.Final(tol)) result = PhaseResult::kCertified;
   }
   if (result != PhaseResult::kCertified && w.best_bound < kInfinity) {
+    info.phase = SolvePhase::kFastGradient;
     if (f.given()) {
       result = RunFastGradient<Scalar, Nz>(data, allowance, f, f.view(), Scalar(0), lb, ub, settings, w, info);
     } else {  // the gradient steps need f itself: form f = −H U_unc once

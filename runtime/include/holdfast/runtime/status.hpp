@@ -37,6 +37,31 @@ enum class SolveStatus : std::uint8_t {
   return "unknown";
 }
 
+/// The phase of the box-QP solver (box_qp.hpp) that ended the solve: the last one that ran.
+enum class SolvePhase : std::uint8_t {
+  kNone,           ///< no phase ran (kInvalidInput), or a rows solve (SolveRowsQp) ended the step
+  kUnconstrained,  ///< Phase 1: −M f was inside the box (with its refinements)
+  kWarmFace,       ///< Phase 2a: the warm start's face was optimal (SolveInfo::warm_face_accepted)
+  kDualActiveSet,  ///< Phase 2b: the dual active set finished
+  kFaceAfterCap,   ///< Phase 2b ran out of max_newton_iterations; the face of its last point was solved
+  kProjection,     ///< Phase 2 did not run (a Newton cap of 0) or broke down: the projection of a start point
+  kFastGradient,   ///< Phase 3: the accelerated projected gradient with its face solves
+};
+
+/// Short name for logs (no std::string, no allocation).
+[[nodiscard]] constexpr const char* ToString(SolvePhase phase) noexcept {
+  switch (phase) {
+    case SolvePhase::kNone: return "none";
+    case SolvePhase::kUnconstrained: return "unconstrained";
+    case SolvePhase::kWarmFace: return "warm_face";
+    case SolvePhase::kDualActiveSet: return "dual_active_set";
+    case SolvePhase::kFaceAfterCap: return "face_after_cap";
+    case SolvePhase::kProjection: return "projection";
+    case SolvePhase::kFastGradient: return "fast_gradient";
+  }
+  return "unknown";
+}
+
 /// Counters and the certified accuracy of one solve.
 struct SolveInfo {
   SolveStatus status{SolveStatus::kInvalidInput};
@@ -51,6 +76,12 @@ struct SolveInfo {
   /// for the stored data, including the rounding of the computations (docs/solver.md §2); in
   /// float an estimate that leaves the rounding of the gradient out. +infinity on kInvalidInput.
   double optimality{0.0};
+  /// The phase that ended the solve (the last one that ran).
+  SolvePhase phase{SolvePhase::kNone};
+  /// A warm start was given and its face was the optimal one (Phase 2a certified it): the solve
+  /// cost one face solve. False without a warm start, or when the guess's face was wrong (then it
+  /// cost about three mat-vecs, and Phase 2b started from the empty set).
+  bool warm_face_accepted{false};
 };
 
 }  // namespace holdfast::runtime
