@@ -17,15 +17,24 @@ target_link_libraries(holdfast_doctest_main PUBLIC doctest::doctest)
 # sanitizer stage): a test executable it did not build would be registered as *_NOT_BUILT.
 add_custom_target(holdfast_test_executables)
 
-# holdfast_add_test(<name> SOURCES <files…> LIBS <targets…>)
+# holdfast_add_test(<name> [RELEASE_RUN] SOURCES <files…> LIBS <targets…>)
+# Every suite's tests carry the label "sanitized": scripts/test's sanitizer stage runs them as they
+# are, and its Release stage then neither builds nor runs them again (holdfast_release_stage
+# below). RELEASE_RUN: a suite whose Release run differs (the fuzz suite's full case count) or
+# that the sanitizer stage leaves out (the size grid): no label, built and run in both.
 function(holdfast_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "RELEASE_RUN" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:holdfast_doctest_main>)
   target_link_libraries(${name} PRIVATE doctest::doctest holdfast::warnings ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE
     HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  doctest_discover_tests(${name})
+  if(ARG_RELEASE_RUN)
+    doctest_discover_tests(${name})
+  else()
+    doctest_discover_tests(${name} PROPERTIES LABELS sanitized)
+    set_property(GLOBAL APPEND PROPERTY HOLDFAST_SANITIZED_SUITES ${name})
+  endif()
   add_dependencies(holdfast_test_executables ${name})
 endfunction()
 
@@ -41,3 +50,32 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME mutations_apply COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutate --check)
 endif()
+
+# What scripts/test's Release stage builds after its sanitizer stage: every target a plain build
+# would build except the suites labelled "sanitized" (already built and run there). So a Release
+# build and run cover what the sanitizer stage cannot (the targets under QEMU, the walkthrough,
+# Slurm, the compile checks, the size grid, the full fuzz count) without compiling the
+# sanitized suites a second time (about a third of the build).
+function(holdfast_collect_targets dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirs})
+    holdfast_collect_targets(${sub} sub_targets)
+    list(APPEND targets ${sub_targets})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL holdfast_add_release_stage)
+function(holdfast_add_release_stage)
+  holdfast_collect_targets(${PROJECT_SOURCE_DIR} targets)
+  get_property(sanitized GLOBAL PROPERTY HOLDFAST_SANITIZED_SUITES)
+  add_custom_target(holdfast_release_stage)
+  foreach(target ${targets})
+    get_target_property(type ${target} TYPE)
+    get_target_property(excluded ${target} EXCLUDE_FROM_ALL)
+    if(type MATCHES "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY)$" AND NOT excluded
+       AND NOT target IN_LIST sanitized)
+      add_dependencies(holdfast_release_stage ${target})
+    endif()
+  endforeach()
+endfunction()

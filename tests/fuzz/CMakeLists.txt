@@ -3,7 +3,7 @@ set(holdfast_fuzz_controllers holdfast::koch2017 holdfast::koch2017_float holdfa
     holdfast::bluerov2_heavy_offset_free
     holdfast::koch2017_pitch_envelope holdfast::koch2017_depth_ceiling holdfast::bluerov2_heavy_arm_envelope
     holdfast::koch2017_pitch_envelope_float)
-holdfast_add_test(holdfast_fuzz_tests
+holdfast_add_test(holdfast_fuzz_tests RELEASE_RUN
   SOURCES step_fuzz_test.cpp
   LIBS ${holdfast_fuzz_controllers})
 # Share of the seeded cases to run (the sanitizer stage of scripts/test uses 10).

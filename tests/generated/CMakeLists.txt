@@ -73,12 +73,13 @@ function(holdfast_add_generated_test executable folder source macro)
 ${includes}
 #define ${macro}(X)${list}
 " @ONLY)
-  holdfast_add_test(${executable} SOURCES ${source} LIBS ${targets})
+  holdfast_add_test(${executable} ${ARGN} SOURCES ${source} LIBS ${targets})
   target_include_directories(${executable} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${folder}_include)
 endfunction()
 
 # The size grid (grid_test.cpp) and the generated estimators (estimator_test.cpp).
 if(HOLDFAST_GRID_TESTS)
-  holdfast_add_generated_test(holdfast_grid_tests grid grid_test.cpp HOLDFAST_GRID_CONTROLLERS)
+  # RELEASE_RUN: the sanitizer stage leaves the grid out (HOLDFAST_GRID_TESTS=OFF there).
+  holdfast_add_generated_test(holdfast_grid_tests grid grid_test.cpp HOLDFAST_GRID_CONTROLLERS RELEASE_RUN)
 endif()
 holdfast_add_generated_test(holdfast_estimator_tests estimator estimator_test.cpp HOLDFAST_ESTIMATOR_CONTROLLERS)

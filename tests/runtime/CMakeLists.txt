@@ -1,9 +1,18 @@
-# Runtime (onboard solver) tests: one executable, every TEST_CASE registered with CTest.
+# Runtime (onboard solver) tests: every TEST_CASE registered with CTest.
 holdfast_add_test(holdfast_runtime_tests
   SOURCES box_qp_test.cpp box_qp_minimiser_test.cpp box_qp_phases_test.cpp qp_instances_test.cpp invalid_input_test.cpp
-          no_allocation_test.cpp dense_cholesky_test.cpp estimator_test.cpp rows_qp_test.cpp
+          dense_cholesky_test.cpp estimator_test.cpp rows_qp_test.cpp
   LIBS holdfast::runtime fmt::fmt)
-target_compile_options(holdfast_runtime_tests PRIVATE
+
+# No heap in the solvers and the estimator: an executable of its own, which replaces operator
+# new/delete and malloc and force-includes the counter of Eigen's alloca scratch buffers into its
+# only translation unit (so no uncounted instantiation of the same template can be linked in).
+# RELEASE_RUN: under ASan malloc belongs to the sanitizer's runtime and is not counted, so the
+# Release run is the one that counts every allocation.
+holdfast_add_test(holdfast_no_allocation_tests RELEASE_RUN
+  SOURCES no_allocation_test.cpp
+  LIBS holdfast::runtime fmt::fmt)
+target_compile_options(holdfast_no_allocation_tests PRIVATE
   "$<$<CXX_COMPILER_ID:GNU,Clang>:SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/eigen_alloca_counter.hpp>")
 
 if(HOLDFAST_COMPILE_CHECKS)
