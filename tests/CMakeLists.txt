@@ -73,8 +73,11 @@ function(holdfast_add_release_stage)
   foreach(target ${targets})
     get_target_property(type ${target} TYPE)
     get_target_property(excluded ${target} EXCLUDE_FROM_ALL)
-    if(type MATCHES "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY)$" AND NOT excluded
-       AND NOT target IN_LIST sanitized)
+    # Custom targets count too (the target checks' vectors are two, both in ALL); the one that
+    # gathers every suite does not.
+    if(type MATCHES "^(EXECUTABLE|STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY|UTILITY)$" AND NOT excluded
+       AND NOT target IN_LIST sanitized AND NOT target STREQUAL "holdfast_test_executables"
+       AND NOT target STREQUAL "holdfast_release_stage")
       add_dependencies(holdfast_release_stage ${target})
     endif()
   endforeach()
