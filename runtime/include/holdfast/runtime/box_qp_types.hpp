@@ -172,11 +172,14 @@ struct BoxQpWorkspace {
   using MatrixView = Eigen::Map<Eigen::Matrix<Scalar, Nz, Nz>, Eigen::Aligned64>;
   using ConstMatrixView = Eigen::Map<const Eigen::Matrix<Scalar, Nz, Nz>, Eigen::Aligned64>;
 
-  // The dual active set's factors (leading num_active columns in use), column-major.
-  alignas(64) Scalar factor_storage[Nz * Nz];          // R with RᵀR = M_AA; also the face solve's L
+  // The dual active set's factors (leading num_active columns in use): R row-major (its drops
+  // rotate rows), P and T column-major.
+  alignas(64) Scalar factor_storage[Nz * Nz];          // R with RᵀR = M_AA; also the face solve's L (column-major)
   alignas(64) Scalar basis_storage[Nz * Nz];           // P = M_{:,A} R⁻¹
   alignas(64) Scalar inverse_factor_storage[Nz * Nz];  // T = R⁻¹ (upper triangular, exact zeros below)
-  MatrixView factor() noexcept { return MatrixView(factor_storage); }
+  using RowMajorView = Eigen::Map<Eigen::Matrix<Scalar, Nz, Nz, Nz == 1 ? Eigen::ColMajor : Eigen::RowMajor>, Eigen::Aligned64>;
+  RowMajorView factor_rows() noexcept { return RowMajorView(factor_storage); }  // R (dual active set)
+  MatrixView factor() noexcept { return MatrixView(factor_storage); }  // the face solve's one-shot L
   MatrixView basis() noexcept { return MatrixView(basis_storage); }
   MatrixView inverse_factor() noexcept { return MatrixView(inverse_factor_storage); }
   ConstMatrixView factor() const noexcept { return ConstMatrixView(factor_storage); }

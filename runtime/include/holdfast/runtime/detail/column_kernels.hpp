@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The two products an active-set iteration spends its time in, shared by the box solver's
+/// The products an active-set iteration spends its time in, shared by the box solver's
 /// Phase 2 (box_qp_active_set.hpp) and the rows solver (rows_qp.hpp): z = T r with T upper
 /// triangular, and y −= C r over the first columns of a column-major matrix. Both run as axpys,
 /// four columns per pass, every sum taken k = 0, 1, 2, … whatever the SIMD width, so scalar and
@@ -50,6 +50,19 @@ inline void SubtractColumnsTimes(const Scalar* columns, std::ptrdiff_t ld, int n
     const Scalar* const ck = columns + static_cast<std::ptrdiff_t>(k) * ld;
     const Scalar rk = r[k];
     for (int i = 0; i < n; ++i) y[i] -= rk * ck[i];
+  }
+}
+
+/// B ← B G_pᵀ on two neighbouring columns x = col_p, y = col_{p+1} (column-major, leading
+/// dimension ld, so y = x + ld) over their first `rows` entries: x ← c·x + s·y, y ← c·y − s·x.
+template <typename Scalar>
+inline void RotateColumnPair(Scalar* x, std::ptrdiff_t ld, int rows, Scalar c, Scalar s) noexcept {
+  Scalar* const y = x + ld;
+  for (int i = 0; i < rows; ++i) {
+    const Scalar xi = x[i];
+    const Scalar yi = y[i];
+    x[i] = c * xi + s * yi;
+    y[i] = c * yi - s * xi;
   }
 }
 
