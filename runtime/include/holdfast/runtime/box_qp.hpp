@@ -7,11 +7,16 @@
 /// with H and M = H⁻¹ precomputed offline (docs/solver.md). Phases, in the order they run:
 ///   1. U = −M f; if it is inside the box, certify it (usually two mat-vecs in total), with at
 ///      most `max_refinements` Newton corrections U ← U − M v.
-///   2. a. Warm start: the face of the guess (its variables at or beyond a bound held there)
+///   2. With settings.hot_start and a previous solve that ended in Phase 2b on the same M: the
+///      dual active set from the longest leading part of that solve's working set whose
+///      multipliers have the right sign, its factors carried in the workspace (one test of
+///      ≈ a² multiply-adds, detail/box_qp_active_set.hpp); if no part qualifies, b. alone.
+///      Otherwise:
+///      a. Warm start: the face of the guess (its variables at or beyond a bound held there)
 ///         solved once (detail/box_qp_face.hpp); if it is optimal, done.
 ///      b. Dual active set (Goldfarb–Idnani) in the metric of M from U_unc
-///         (detail/box_qp_active_set.hpp), at most `max_newton_iterations` adds and drops. If
-///         that budget runs out, the face its point is on is solved once.
+///         (detail/box_qp_active_set.hpp), at most `max_newton_iterations` adds and drops.
+///      If that budget runs out, the face its point is on is solved once.
 ///   3. Fallback with a bounded cost: accelerated projected gradient with restarts, and every
 ///      `newton_attempt_period` iterations a solve of the face the iterate has identified
 ///      (detail/box_qp_fast_gradient.hpp).
@@ -24,7 +29,8 @@
 ///
 /// Onboard rules: header-only, Eigen + standard library, no heap, no exceptions, no statics,
 /// every loop bounded by Nz or a settings cap. H and M are read through maps and never copied;
-/// every vector and the three Nz×Nz update matrices live in the caller's workspace.
+/// every vector and the three Nz×Nz update matrices live in the caller's workspace, which carries
+/// nothing from one solve to the next except the working set a hot start may use.
 
 #include <limits>
 #include <type_traits>
@@ -149,8 +155,9 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
     return info;
   }
   const RoundingAllowance<Scalar, Nz> allowance = MakeRoundingAllowance<Scalar, Nz>(data);
-  // The warm start is read before `solution` is written (they may alias).
-  if (warm_start != nullptr) SidesFromPoint<Scalar, Nz>(warm_start, lb, ub, w.side);
+  // The previous solve's working set is usable when that solve ended in Phase 2 on this M (its
+  // factors depend on M and the set only); the key is M's address (box_qp_types.hpp).
+  const bool hot = settings.hot_start && w.hot_set_valid && w.hot_set_key == data.inverse_hessian.data();
 
   // Phase 1: the unconstrained minimiser, −M f, or the caller's value of it. Test finiteness and
   // box membership in one pass (NaN fails both comparisons).
@@ -196,26 +203,55 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
     }
     result = w.best_bound <= tol || c.Final(tol) ? PhaseResult::kCertified : PhaseResult::kNotCertified;
   } else {
-    // Phase 2a: if the warm start's face is the optimal one, one small factorisation proves it.
-    // Only while the block is small (≤ Nz/3): a wrong guess then costs ≈ 3 mat-vecs, where a
-    // mid-size face would cost as much as the dual active set itself.
-    if (warm_start != nullptr) {
-      info.phase = SolvePhase::kWarmFace;
-      result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz / 3, 1, FaceMiss::kDiscard, w, info);
-      info.warm_face_accepted = result == PhaseResult::kCertified;
-    }
-    if (result != PhaseResult::kCertified && settings.max_newton_iterations > 0) {
-      // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
-      // set instead was measured slower on every recovery instance (docs/solver.md §4).
+    // Hot start: Phase 2b from the longest dual-feasible prefix of the previous solve's working
+    // set, its factors carried in the workspace (detail/box_qp_active_set.hpp): one test of
+    // ≈ a² multiply-adds; refused, the solve goes on cold.
+    const bool hot_started =
+        hot && settings.max_newton_iterations > 0 && StartFromPreviousSet<Scalar, Nz>(data, lb, ub, w);
+    w.hot_set_valid = false;  // every phase from here on overwrites the factors
+    if (hot_started) {
       info.phase = SolvePhase::kDualActiveSet;
+      info.hot_start_accepted = true;
       result = RunDualActiveSet<Scalar, Nz>(data, allowance, f, lb, ub, tol, settings.max_newton_iterations, w, info);
-      if (result == PhaseResult::kCapped) {
-        info.phase = SolvePhase::kFaceAfterCap;
-        // Out of budget: the face the last point is on is usually the optimal one or close.
-        SidesFromPoint<Scalar, Nz>(w.face_solution.data(), lb, ub, w.side);
-        result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz, settings.newton_attempt_solves,
-                                       FaceMiss::kKeepProjection, w, info);
+      // A breakdown from the carried factors (not a cap): once more from the empty set.
+      if (result == PhaseResult::kNotCertified && settings.max_newton_iterations > info.newton_iterations) {
+        StartFromEmptySet<Scalar, Nz>(data, lb, ub, w);
+        result = RunDualActiveSet<Scalar, Nz>(data, allowance, f, lb, ub, tol,
+                                              settings.max_newton_iterations - info.newton_iterations, w, info);
       }
+    } else {
+      // Phase 2a: if the warm start's face is the optimal one, one small factorisation proves it.
+      // Only while the block is small (≤ Nz/3): a wrong guess then costs ≈ 3 mat-vecs, where a
+      // mid-size face would cost as much as the dual active set itself. The warm start is read
+      // before `solution` is written (they may alias).
+      // Not after a refused hot start: the set has changed too much for the guess's face too.
+      if (warm_start != nullptr && !hot) {
+        info.phase = SolvePhase::kWarmFace;
+        SidesFromPoint<Scalar, Nz>(warm_start, lb, ub, w.side);
+        result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz / 3, 1, FaceMiss::kDiscard, w, info);
+        info.warm_face_accepted = result == PhaseResult::kCertified;
+      }
+      if (result != PhaseResult::kCertified && settings.max_newton_iterations > 0) {
+        // Phase 2b: dual active set from U_unc (the empty set). Starting it from the warm start's
+        // set instead was measured slower on every recovery instance (docs/solver.md §4): that
+        // set has to be built by adds, where the hot start's factors are already there.
+        info.phase = SolvePhase::kDualActiveSet;
+        StartFromEmptySet<Scalar, Nz>(data, lb, ub, w);
+        result = RunDualActiveSet<Scalar, Nz>(data, allowance, f, lb, ub, tol, settings.max_newton_iterations, w, info);
+      }
+    }
+    if (info.phase == SolvePhase::kDualActiveSet && result == PhaseResult::kCertified) {
+      // The factors, active_index and side now describe the final working set: the next solve's
+      // hot start (nothing below runs on this path).
+      w.hot_set_valid = true;
+      w.hot_set_key = data.inverse_hessian.data();
+    }
+    if (result == PhaseResult::kCapped) {
+      info.phase = SolvePhase::kFaceAfterCap;
+      // Out of budget: the face the last point is on is usually the optimal one or close.
+      SidesFromPoint<Scalar, Nz>(w.face_solution.data(), lb, ub, w.side);
+      result = SolveFace<Scalar, Nz>(data, allowance, f, lb, ub, tol, Nz, settings.newton_attempt_solves,
+                                     FaceMiss::kKeepProjection, w, info);
     }
   }
   if (result != PhaseResult::kCertified && !(w.best_bound < kInfinity)) {

@@ -104,6 +104,14 @@ struct BoxQpSettings {
   /// Inputs (f, lb, ub, warm start, minimiser) with a magnitude above this are rejected as
   /// kInvalidInput; > 0. Bounds must therefore be finite: use a large finite value for "unbounded".
   Scalar input_limit = Scalar(1e10);
+  /// Hot start across solves: when the previous solve with this workspace ended in Phase 2b on
+  /// the same M (by address), start Phase 2b from the longest leading part of its working set
+  /// whose multipliers have the right sign for this QP; its factors are still in the workspace
+  /// (detail/box_qp_active_set.hpp, docs/solver.md §4a). For a sequence of QPs with one H, such as
+  /// an MPC controller's samples. The test costs ≈ a² multiply-adds (a = that set's size, less
+  /// than a mat-vec); the result is certified the same way either way. Off by default: the solve
+  /// then depends on its arguments only. After changing H and M in place, call ForgetHotStart().
+  bool hot_start = false;
 };
 
 namespace detail {
@@ -164,7 +172,8 @@ enum : std::int8_t { kAtLower = -1, kFree = 0, kAtUpper = 1 };
 /// Caller-owned scratch memory for one solver (one per concurrent solve; static memory on a
 /// microcontroller): three Nz×Nz matrices and 23 vectors, sizeof = BoxQpWorkspaceBytes(Nz,
 /// sizeof(Scalar)) (98 560 B for Nz = 60 in double, 49 472 B in float, 1.4 MB for Nz = 240 in double).
-/// Nothing in it needs initialising and nothing persists between solves.
+/// Nothing in it needs initialising; the only state that persists between solves is the working
+/// set and its factors that BoxQpSettings::hot_start uses (hot_set_valid, hot_set_key).
 template <typename Scalar, int Nz>
 struct BoxQpWorkspace {
   static_assert(Nz >= 1, "BoxQpWorkspace: Nz must be positive");
@@ -214,7 +223,19 @@ struct BoxQpWorkspace {
   alignas(64) int num_active = 0;      // |A|
   bool residual_product_valid = false;  // residual_product holds M·residual
   Scalar best_bound = Scalar(0);        // the certified bound of `best`
+  // Hot start: the factors, active_index, num_active and side describe the working set the last
+  // solve's Phase 2b certified, for the M at hot_set_key (compared by address, never read).
+  bool hot_set_valid = false;
+  const void* hot_set_key = nullptr;
 };
+
+/// Forgets the working set a hot start would use (BoxQpSettings::hot_start): the next solve with
+/// this workspace starts cold. Call it after changing H and M in place.
+template <typename Scalar, int Nz>
+void ForgetHotStart(BoxQpWorkspace<Scalar, Nz>& workspace) noexcept {
+  workspace.hot_set_valid = false;
+  workspace.hot_set_key = nullptr;
+}
 
 /// sizeof(BoxQpWorkspace<Scalar, Nz>) for scalar_bytes = sizeof(Scalar) (4 or 8), on every target
 /// and with any Eigen flags (asserted below and by every generated controller).

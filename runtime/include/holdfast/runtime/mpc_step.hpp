@@ -40,6 +40,9 @@
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
 ///   solver's active set; MpcReset() forgets it. A warm start that is not finite or beyond the
 ///   solver's input limit (memory corruption, a caller's write) is not used: the solve is cold.
+///   Hot start: when the last box solve ended in the dual active set, the next one starts from its
+///   working set and factors, kept in Workspace::solver (BoxQpSettings::hot_start, tested once per
+///   sample and refused when mostly wrong; StepInfo::hot_start_accepted); MpcReset() forgets it.
 /// - Constrained controllers (Nc > 0 rows, docs/solver.md §9b): the thrust is the first stage of
 ///   the plan that meets every row (path kRows), lets soft rows give way at their price, or, when
 ///   the hard rows have no common point with the box, violates them least (path kRowsRelaxed,
@@ -397,6 +400,7 @@ void SafeThrust(const Problem& p, typename Problem::Workspace& w, typename Probl
   w.has_previous_thrust = true;
   w.has_solution = false;
   w.has_estimate = false;
+  ForgetHotStart(w.solver);
 }
 
 template <typename Scalar>
@@ -438,9 +442,10 @@ void MpcClearInputBounds(Workspace& workspace) noexcept {
   workspace.has_input_bounds = false;
 }
 
-/// Forgets the warm start.
+/// Forgets the warm start and the solver's hot-start working set.
 template <typename Workspace>
 void MpcReset(Workspace& workspace) noexcept {
+  ForgetHotStart(workspace.solver);
   workspace.has_solution = false;
   workspace.has_estimate = false;
   workspace.has_previous_thrust = false;
@@ -621,6 +626,7 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
   BoxQpSettings<Scalar> settings;
   settings.max_newton_iterations = p.max_newton_iterations;
   settings.max_gradient_iterations = p.max_gradient_iterations;
+  settings.hot_start = true;  // H is the same every sample: the last box solve's working set carries over
   WarmStart<Scalar, Nz> warm;
   if (w.has_solution) {
     w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();

@@ -66,7 +66,8 @@ enum class SolvePhase : std::uint8_t {
 struct SolveInfo {
   SolveStatus status{SolveStatus::kInvalidInput};
   /// Dual active-set iterations (Phase 2): each adds or drops one bound; capped by
-  /// BoxQpSettings::max_newton_iterations. 0 when Phase 1 or the warm face finished.
+  /// BoxQpSettings::max_newton_iterations. 0 when Phase 1 or the warm face finished. A hot start's
+  /// kept bounds cost none (their factors carry over); its one test is not an iteration.
   int newton_iterations{0};
   /// Equality-QP solves on a face: Phase 1 refinements, the warm start's face, the face after a
   /// Phase 2 cap, and Phase 3's attempts (each bounded on its own, docs/solver.md §5).
@@ -82,6 +83,11 @@ struct SolveInfo {
   /// cost one face solve. False without a warm start, or when the guess's face was wrong (then it
   /// cost about three mat-vecs, and Phase 2b started from the empty set).
   bool warm_face_accepted{false};
+  /// Phase 2b started from a leading part of the previous solve's working set
+  /// (BoxQpSettings::hot_start). False when none was available, or none of its leading parts had
+  /// multipliers of the right sign (then Phase 2b started from the empty set; the warm face is
+  /// not tried after a refused hot start).
+  bool hot_start_accepted{false};
 };
 
 }  // namespace holdfast::runtime

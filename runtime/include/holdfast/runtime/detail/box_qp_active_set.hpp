@@ -42,9 +42,101 @@ void AppendActive(int j, Scalar schur, Scalar inverse_d, Scalar sign, BoxQpWorks
 template <typename Scalar, int Nz>
 void DropActive(int k, BoxQpWorkspace<Scalar, Nz>& w) noexcept;
 
-/// Phase 2 from the empty working set (U = U_unc in workspace.unconstrained) with at most
-/// `max_iterations` adds and drops. Ends with the point's active variables put back on their
-/// bounds, the projection onto the box in workspace.face_solution and its certificate (also
+/// Phase 2's start from the empty working set: U = U_unc (workspace.unconstrained), every bound
+/// a candidate.
+template <typename Scalar, int Nz>
+void StartFromEmptySet(const BoxQpData<Scalar, Nz>& data, const ConstView<Scalar, Nz>& lb,
+                       const ConstView<Scalar, Nz>& ub, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  for (int i = 0; i < Nz; ++i) w.side[i] = kFree;
+  w.num_active = 0;
+  w.schur_diagonal = data.inverse_hessian.diagonal();
+  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
+  w.face_solution = w.unconstrained;
+}
+
+/// Phase 2's hot start: the working set the previous solve's Phase 2 ended with, whose factors
+/// R, T = R⁻¹ and P = M_{:,A} R⁻¹ are still in the workspace and still exact, since they depend
+/// on H and the set only, not on f or the bounds. Any leading part A_q (the first q bounds in
+/// factor order) comes with its factors for free — the leading q×q blocks of R and T and the
+/// first q columns of P — and this QP's point on it is
+///
+///   y = Tᵀ r,  r = b_A − U_unc,A   (y_q, the first q entries, belongs to A_q alone),
+///   w^(q) = T_qq y_q = M_{A_q A_q}⁻¹ r_q,   U = U_unc + P_q y_q.
+///
+/// The start is the longest prefix whose multipliers all have the right sign: a dual-feasible
+/// start, from which the dual active set continues as from the empty set (the dual objective
+/// still rises monotonically). Since w^(q+1) = w^(q) + T_{:q} y_q, every prefix is tested in one
+/// pass of ≈ a² multiply-adds; no factor is updated (dropping bounds from the middle with
+/// Givens rotations was measured dearer than re-adding them: ≈ 4 µs for the first of 54).
+/// Returns false — the caller then starts cold, having spent less than a mat-vec — when no
+/// prefix is dual feasible, or when U_A misses b_A by more than √ε (the stored factors no longer
+/// match M_AA: data changed in place or corrupted).
+template <typename Scalar, int Nz>
+bool StartFromPreviousSet(const BoxQpData<Scalar, Nz>& data, const ConstView<Scalar, Nz>& lb,
+                          const ConstView<Scalar, Nz>& ub, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+  const int a0 = w.num_active;
+  if (a0 < 1 || a0 > Nz) return false;
+  const auto bound_of = [&](int i) -> Scalar { return w.side[i] < 0 ? lb(i) : ub(i); };
+  for (int p = 0; p < a0; ++p) {
+    const int i = w.active_index[p];
+    if (i < 0 || i >= Nz || w.side[i] == kFree) return false;  // not a set Phase 2 left: refuse
+    w.multiplier_sign(p) = MultiplierSign(w.side[i], lb(i), ub(i));
+  }
+  Scalar* const residual = w.row.data();
+  Scalar* const transformed = w.direction.data();  // y = Tᵀ r
+  Scalar* const multiplier = w.multipliers.data();  // w^(q), grown one column at a time
+  const Scalar* const t = w.inverse_factor_storage;
+  for (int p = 0; p < a0; ++p) {
+    const int i = w.active_index[p];
+    residual[p] = bound_of(i) - w.unconstrained(i);
+  }
+  int kept = 0;
+  for (int q = 0; q < a0; ++q) {
+    const Scalar* const tq = t + static_cast<std::ptrdiff_t>(q) * Nz;  // column q of T (rows 0..q)
+    Scalar sum = Scalar(0);
+    for (int m = 0; m <= q; ++m) sum += tq[m] * residual[m];
+    transformed[q] = sum;
+    multiplier[q] = Scalar(0);
+    bool feasible = true;
+    for (int m = 0; m <= q; ++m) {
+      multiplier[m] += tq[m] * sum;
+      feasible &= !(w.multiplier_sign(m) * multiplier[m] < Scalar(0));
+    }
+    if (feasible) kept = q + 1;
+  }
+  if (kept == 0) return false;
+  // The multipliers of the kept prefix (the pass above left those of the whole set).
+  UpperTriangularTimes(t, Nz, transformed, kept, multiplier);
+  for (int p = kept; p < a0; ++p) w.side[w.active_index[p]] = kFree;
+  w.num_active = kept;
+  for (int k = 0; k < kept; ++k) residual[k] = -transformed[k];
+  w.face_solution = w.unconstrained;  // U = U_unc − P_q (−y_q)
+  SubtractColumnsTimes(w.basis_storage, Nz, Nz, residual, kept, w.face_solution.data());
+  const Scalar drift_tolerance = std::sqrt(eps);
+  for (int p = 0; p < kept; ++p) {
+    const int i = w.active_index[p];
+    const Scalar b = bound_of(i);
+    const Scalar scale = Scalar(1) + std::abs(b) + std::abs(w.unconstrained(i));
+    if (!(std::abs(w.face_solution(i) - b) <= drift_tolerance * scale)) return false;  // false for NaN
+    w.face_solution(i) = b;
+  }
+  // The Schur complement of every candidate, M_jj − ‖P_{j,:}‖², fresh (not carried over samples),
+  // and the candidates' rounding floors (active bounds are never candidates).
+  w.schur_diagonal = data.inverse_hessian.diagonal();
+  for (int k = 0; k < kept; ++k) {
+    const Scalar* const column = w.basis_storage + static_cast<std::ptrdiff_t>(k) * Nz;
+    for (int i = 0; i < Nz; ++i) w.schur_diagonal(i) -= column[i] * column[i];
+  }
+  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
+  for (int p = 0; p < kept; ++p) w.violation_floor(w.active_index[p]) = std::numeric_limits<Scalar>::infinity();
+  return true;
+}
+
+/// Phase 2 from the start StartFromEmptySet or StartFromPreviousSet left in the workspace, with
+/// at most `max_iterations` adds and drops. Ends with the point's active variables put back on
+/// their bounds, the projection onto the box in workspace.face_solution and its certificate (also
 /// after a cap or a breakdown: Phase 3 then starts from a known bound).
 template <typename Scalar, int Nz>
 PhaseResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const RoundingAllowance<Scalar, Nz>& allowance,
@@ -57,11 +149,6 @@ PhaseResult RunDualActiveSet(const BoxQpData<Scalar, Nz>& data, const RoundingAl
   const auto rounding_floor = [&](int i) -> Scalar {
     return Scalar(16) * eps * (Scalar(1) + (std::abs(lb(i)) > std::abs(ub(i)) ? std::abs(lb(i)) : std::abs(ub(i))));
   };
-  for (int i = 0; i < Nz; ++i) w.side[i] = kFree;
-  w.num_active = 0;
-  w.schur_diagonal = data.inverse_hessian.diagonal();
-  w.violation_floor = Scalar(16) * eps * (Scalar(1) + lb.array().abs().max(ub.array().abs())).matrix();
-  w.face_solution = w.unconstrained;
 
   int iterations = 0;
   bool capped = false;
