@@ -29,6 +29,12 @@ target_include_directories(holdfast-bench-step PRIVATE ${PROJECT_SOURCE_DIR}/tes
 target_compile_options(holdfast-bench-step PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 target_compile_definitions(holdfast-bench-step PRIVATE HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
+# Records tests/data/qp_sequences: consecutive closed-loop samples of the koch2017 controller's QP
+# with their exact solutions (tests/data/qp_sequences/README.md). Run by hand, not by the tests.
+add_executable(holdfast-record-qp-sequences record_qp_sequences.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp)
+target_link_libraries(holdfast-record-qp-sequences PRIVATE holdfast::runtime holdfast::models holdfast::warnings fmt::fmt)
+target_include_directories(holdfast-record-qp-sequences PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/generated)
+
 # The multi-rate estimator (runtime/estimator.hpp) per sample, at the generated estimators' sizes
 # (docs/spec.md, [estimator]).
 add_executable(holdfast-bench-estimator bench_estimator.cpp)
