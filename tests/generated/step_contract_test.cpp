@@ -212,6 +212,9 @@ TEST_CASE("Step: a corrupt warm start is dropped, the step equals the cold step"
     ctl::Reset(*workspace);
     REQUIRE(ctl::Step(x, ctl::StateVector::Zero(), ctl::PreviewMatrix::Zero(), *workspace, thrust).path != StepPath::kUnconstrained);
     workspace->solution(7) = bad;
+    // Only the warm start is under test: the solver's hot start (its working set from the first
+    // step) would start the second solve elsewhere.
+    runtime::ForgetHotStart(workspace->solver);
     const auto info = ctl::Step(x, ctl::StateVector::Zero(), ctl::PreviewMatrix::Zero(), *workspace, thrust);
     ctl::Reset(*cold);
     const auto cold_info = ctl::Step(x, ctl::StateVector::Zero(), ctl::PreviewMatrix::Zero(), *cold, cold_thrust);

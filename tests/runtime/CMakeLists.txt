@@ -1,7 +1,7 @@
 # Runtime (onboard solver) tests: every TEST_CASE registered with CTest.
 holdfast_add_test(holdfast_runtime_tests
   SOURCES box_qp_test.cpp box_qp_minimiser_test.cpp box_qp_phases_test.cpp qp_instances_test.cpp invalid_input_test.cpp
-          dense_cholesky_test.cpp estimator_test.cpp rows_qp_test.cpp
+          dense_cholesky_test.cpp estimator_test.cpp rows_qp_test.cpp box_qp_hot_start_test.cpp
   LIBS holdfast::runtime fmt::fmt)
 
 # No heap in the solvers and the estimator: an executable of its own, which replaces operator

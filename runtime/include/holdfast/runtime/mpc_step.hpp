@@ -40,9 +40,10 @@
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
 ///   solver's active set; MpcReset() forgets it. A warm start that is not finite or beyond the
 ///   solver's input limit (memory corruption, a caller's write) is not used: the solve is cold.
-///   Hot start: when the last box solve ended in the dual active set, the next one starts from its
-///   working set and factors, kept in Workspace::solver (BoxQpSettings::hot_start, tested once per
-///   sample and refused when mostly wrong; StepInfo::hot_start_accepted); MpcReset() forgets it.
+///   Hot start: when the last box solve ended in the dual active set, the next one starts from the
+///   longest leading part of its working set that still has multipliers of the right sign, with
+///   the factors kept in Workspace::solver (BoxQpSettings::hot_start, one O(a²) test per sample;
+///   StepInfo::hot_start_accepted); MpcReset() forgets it.
 /// - Constrained controllers (Nc > 0 rows, docs/solver.md §9b): the thrust is the first stage of
 ///   the plan that meets every row (path kRows), lets soft rows give way at their price, or, when
 ///   the hard rows have no common point with the box, violates them least (path kRowsRelaxed,
