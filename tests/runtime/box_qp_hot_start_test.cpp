@@ -85,8 +85,9 @@ TEST_CASE("Hot start: every recorded sequence solved in order is exact on every 
     }
     MESSAGE(sequence.name << ": hot start taken on " << accepted << " of " << sequence.samples.size()
                           << " samples; dual active-set iterations hot " << hot_iterations << ", cold " << cold_iterations);
-    // Measured: taken on 13–19 of the 15–19 constrained samples after the first; iterations
-    // 18–45 % of cold's. The checks leave room for neither to hold by accident.
+    // Measured: taken on 15 of 16, 13 of 16 and 19 of 20 samples; iterations 59 %, 61 % and 6 %
+    // of cold's (recovery_pitch, recovery_surge, ramp_pitch). Iteration counts are exact, not
+    // timings; without the hot start both checks fail.
     CHECK(accepted >= (constrained - 1) * 2 / 3);
     CHECK(hot_iterations * 10 <= cold_iterations * 7);
   }

@@ -157,6 +157,7 @@ TEST_CASE("RunDualActiveSet: a numerically dependent candidate is skipped, not t
   w->best_bound = std::numeric_limits<double>::infinity();
   SolveInfo info;
   const detail::RoundingAllowance<double, kN> allowance = detail::MakeRoundingAllowance<double, kN>(data);
+  detail::StartFromEmptySet<double, kN>(data, detail::ConstView<double, kN>(lb.data()), detail::ConstView<double, kN>(ub.data()), *w);
   (void)detail::RunDualActiveSet<double, kN>(data, allowance, detail::LinearTerm<double, kN>{}, detail::ConstView<double, kN>(lb.data()),
                                              detail::ConstView<double, kN>(ub.data()), 1e-6, 10, *w, info);
   // Bound 2 (independent of the pair) is active at the end, whatever became of the pair.
