@@ -29,6 +29,13 @@ target_include_directories(holdfast-bench-step PRIVATE ${PROJECT_SOURCE_DIR}/tes
 target_compile_options(holdfast-bench-step PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 target_compile_definitions(holdfast-bench-step PRIVATE HOLDFAST_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
+# The generated koch2017 step in sequence on the recorded closed-loop runs (tests/data/qp_sequences):
+# cold vs one workspace across the samples (warm + hot start), docs/solver.md §4a.
+add_executable(holdfast-bench-sequence bench_sequence.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp)
+target_link_libraries(holdfast-bench-sequence PRIVATE holdfast::runtime holdfast::models holdfast::warnings)
+target_include_directories(holdfast-bench-sequence PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_compile_options(holdfast-bench-sequence PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
+
 # Records tests/data/qp_sequences: consecutive closed-loop samples of the koch2017 controller's QP
 # with their exact solutions (tests/data/qp_sequences/README.md). Run by hand, not by the tests.
 add_executable(holdfast-record-qp-sequences record_qp_sequences.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp)
