@@ -388,5 +388,47 @@ TEST_CASE("Step: run-time input bounds: a dead thruster gets 0 N and the others 
   }
 }
 
+// The solver's hot start across samples (BoxQpSettings::hot_start, on in the step): a sample
+// whose QP is the last one's (a held saturated state) starts from the last working set and needs
+// no iteration; Reset() forgets it; the thrust agrees with the cold step's to the tolerance.
+// The float controller's constrained steps end in Phase 3 here (its 0.1 N tolerance is below what
+// the float estimate of Phase 2's point reaches, docs/solver.md §6): no working set to carry, so
+// only the agreement is checked for it.
+template <typename Controller>
+void CheckHotStartAcrossSamples(double tolerance, bool expect_hot) {
+  CAPTURE(Controller::kName);
+  using State = typename Controller::StateVector;
+  auto workspace = std::make_unique<typename Controller::Workspace>();
+  auto cold = std::make_unique<typename Controller::Workspace>();
+  State x = State::Zero();
+  x(6) = 1.5;   // 1.5 m north and 15° pitch off station: 34 bounds active
+  x(10) = 0.26;
+  typename Controller::PreviewMatrix preview = Controller::PreviewMatrix::Zero();
+  preview.row(4).setConstant(20.0);  // a known pitch moment
+  typename Controller::InputVector thrust, cold_thrust;
+  Controller::Reset(*workspace);
+  const auto first = Controller::Step(x, State::Zero(), preview, *workspace, thrust);
+  CHECK(!first.hot_start_accepted);
+  REQUIRE((first.phase == runtime::SolvePhase::kDualActiveSet) == expect_hot);
+  const auto second = Controller::Step(x, State::Zero(), preview, *workspace, thrust);
+  CHECK(second.hot_start_accepted == expect_hot);
+  CHECK(second.status == SolveStatus::kConverged);
+  if (expect_hot) CHECK(second.newton_iterations == 0);
+  Controller::Reset(*cold);
+  const auto cold_info = Controller::Step(x, State::Zero(), preview, *cold, cold_thrust);
+  CHECK(!cold_info.hot_start_accepted);
+  CHECK(cold_info.newton_iterations > 10);
+  CHECK((thrust - cold_thrust).template cast<double>().norm() <= 2 * tolerance);
+  Controller::Reset(*workspace);
+  CHECK(!Controller::Step(x, State::Zero(), preview, *workspace, thrust).hot_start_accepted);
+}
+
+TEST_CASE("Step: the hot start carries the working set across samples, and Reset() forgets it (koch2017, koch2017_float)") {
+  // The plans' error bounds are the controllers' tolerances (1e-6 N, 0.1 N): two plans within
+  // them differ by at most their sum; the thrust is a part of the plan.
+  CheckHotStartAcrossSamples<generated::koch2017::Descriptor>(1e-6, true);
+  CheckHotStartAcrossSamples<generated::koch2017_float::Descriptor>(0.1, false);
+}
+
 }  // namespace
 }  // namespace holdfast
