@@ -389,8 +389,9 @@ TEST_CASE("Step: run-time input bounds: a dead thruster gets 0 N and the others 
 }
 
 // The solver's hot start across samples (BoxQpSettings::hot_start, on in the step): a sample
-// whose QP is the last one's (a held saturated state) starts from the last working set and needs
-// no iteration; Reset() forgets it; the thrust agrees with the cold step's to the tolerance.
+// whose QP is the last one's (a held saturated state) starts from the part of the last working
+// set that the shifted plan still predicts (measured: 23 iterations where cold needs 38); Reset()
+// forgets it; the thrust agrees with the cold step's to the tolerance.
 // The float controller's constrained steps end in Phase 3 here (its 0.1 N tolerance is below what
 // the float estimate of Phase 2's point reaches, docs/solver.md §6): no working set to carry, so
 // only the agreement is checked for it.
@@ -413,11 +414,11 @@ void CheckHotStartAcrossSamples(double tolerance, bool expect_hot) {
   const auto second = Controller::Step(x, State::Zero(), preview, *workspace, thrust);
   CHECK(second.hot_start_accepted == expect_hot);
   CHECK(second.status == SolveStatus::kConverged);
-  if (expect_hot) CHECK(second.newton_iterations == 0);
   Controller::Reset(*cold);
   const auto cold_info = Controller::Step(x, State::Zero(), preview, *cold, cold_thrust);
   CHECK(!cold_info.hot_start_accepted);
   CHECK(cold_info.newton_iterations > 10);
+  if (expect_hot) CHECK(second.newton_iterations * 4 <= cold_info.newton_iterations * 3);
   CHECK((thrust - cold_thrust).template cast<double>().norm() <= 2 * tolerance);
   Controller::Reset(*workspace);
   CHECK(!Controller::Step(x, State::Zero(), preview, *workspace, thrust).hot_start_accepted);

@@ -93,6 +93,42 @@ TEST_CASE("Hot start: every recorded sequence solved in order is exact on every 
   }
 }
 
+TEST_CASE("Hot start: with the shifted last solution as warm start (as the step passes it), every sample is still exact and cheaper than cold") {
+  const auto data = Data(Offline());
+  auto hot = std::make_unique<Workspace>();
+  auto cold = std::make_unique<Workspace>();
+  BoxQpSettings<double> settings;
+  settings.hot_start = true;
+  for (const Sequence& sequence : Sequences()) {
+    CAPTURE(sequence.name);
+    ForgetHotStart(*hot);
+    Vector60 u = Vector60::Zero(), warm;
+    int hot_iterations = 0, cold_iterations = 0;
+    for (std::size_t k = 0; k < sequence.samples.size(); ++k) {
+      const auto& qp = sequence.samples[k];
+      CAPTURE(qp.name);
+      warm.head<54>() = u.tail<54>();  // the last plan shifted by one stage, its last stage repeated
+      warm.tail<6>() = u.tail<6>();
+      const SolveInfo h = SolveBoxQp<double, 60>(data, qp.linear, qp.lower, qp.upper,
+                                                 k == 0 ? WarmStart<double, 60>() : WarmStart<double, 60>(warm), settings, *hot, u);
+      REQUIRE(h.status == SolveStatus::kConverged);
+      CHECK((u - qp.solution).norm() <= h.optimality + kStoredError);
+      CHECK(!h.warm_face_accepted);  // with a carried set the warm face is not tried
+      Vector60 u_cold;
+      const SolveInfo c = SolveBoxQp<double, 60>(data, qp.linear, qp.lower, qp.upper, nullptr, BoxQpSettings<double>(),
+                                                 *cold, u_cold);
+      hot_iterations += h.newton_iterations;
+      cold_iterations += c.newton_iterations;
+    }
+    MESSAGE(sequence.name << ": with the shifted warm start, dual active-set iterations " << hot_iterations
+                          << ", cold " << cold_iterations);
+    // Measured: 83 %, 79 % and 7 % of cold's. The guess cuts the carried set where the plan no
+    // longer predicts it, so the kept part is shorter than without it (59 %, 61 %, 6 %) but needs
+    // fewer of the dear drops (docs/solver.md §4a).
+    CHECK(hot_iterations * 10 <= cold_iterations * 9);
+  }
+}
+
 TEST_CASE("Hot start: on a steady saturated ramp the carried set is the solution: no iteration at all") {
   const auto data = Data(Offline());
   auto hot = std::make_unique<Workspace>();

@@ -9,7 +9,8 @@
 ///      most `max_refinements` Newton corrections U ← U − M v.
 ///   2. With settings.hot_start and a previous solve that ended in Phase 2b on the same M: the
 ///      dual active set from the longest leading part of that solve's working set whose
-///      multipliers have the right sign, its factors carried in the workspace (one test of
+///      multipliers have the right sign (and that the warm start, if given, still predicts), its
+///      factors carried in the workspace (one test of
 ///      ≈ a² multiply-adds, detail/box_qp_active_set.hpp); if no part qualifies, b. alone.
 ///      Otherwise:
 ///      a. Warm start: the face of the guess (its variables at or beyond a bound held there)
@@ -68,7 +69,10 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
 ///                    solution shifted by one stage. Only its active set (entries at or beyond a
 ///                    bound) is used, and only when −M f is not already feasible: if that face is
 ///                    optimal the solve ends after one small factorisation; otherwise it costs
-///                    ≈ 3 mat-vecs extra. Non-finite or above input_limit: kInvalidInput.
+///                    ≈ 3 mat-vecs extra. With settings.hot_start and a carried working set,
+///                    the face is not tried: the guess only cuts the carried set at the first
+///                    bound it does not hold (detail/box_qp_active_set.hpp). Non-finite or above
+///                    input_limit: kInvalidInput.
 /// @param settings    caps and tolerance (BoxQpSettings).
 /// @param workspace   caller-owned scratch; one per concurrent solve.
 /// @param solution    output U (dim Nz); may be the same vector as the warm start.
@@ -204,10 +208,11 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
     result = w.best_bound <= tol || c.Final(tol) ? PhaseResult::kCertified : PhaseResult::kNotCertified;
   } else {
     // Hot start: Phase 2b from the longest dual-feasible prefix of the previous solve's working
-    // set, its factors carried in the workspace (detail/box_qp_active_set.hpp): one test of
-    // ≈ a² multiply-adds; refused, the solve goes on cold.
+    // set that the warm start (if any) still predicts, its factors carried in the workspace
+    // (detail/box_qp_active_set.hpp): one test of ≈ a² multiply-adds; refused, the solve goes on
+    // cold. The warm start is read before `solution` is written (they may alias).
     const bool hot_started =
-        hot && settings.max_newton_iterations > 0 && StartFromPreviousSet<Scalar, Nz>(data, lb, ub, w);
+        hot && settings.max_newton_iterations > 0 && StartFromPreviousSet<Scalar, Nz>(data, lb, ub, warm_start, w);
     w.hot_set_valid = false;  // every phase from here on overwrites the factors
     if (hot_started) {
       info.phase = SolvePhase::kDualActiveSet;

@@ -106,7 +106,8 @@ struct BoxQpSettings {
   Scalar input_limit = Scalar(1e10);
   /// Hot start across solves: when the previous solve with this workspace ended in Phase 2b on
   /// the same M (by address), start Phase 2b from the longest leading part of its working set
-  /// whose multipliers have the right sign for this QP; its factors are still in the workspace
+  /// whose multipliers have the right sign for this QP and whose bounds the warm start, if one is
+  /// given, holds at the same side; its factors are still in the workspace
   /// (detail/box_qp_active_set.hpp, docs/solver.md §4a). For a sequence of QPs with one H, such as
   /// an MPC controller's samples. The test costs ≈ a² multiply-adds (a = that set's size, less
   /// than a mat-vec); the result is certified the same way either way. Off by default: the solve

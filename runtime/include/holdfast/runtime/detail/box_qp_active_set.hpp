@@ -68,13 +68,18 @@ void StartFromEmptySet(const BoxQpData<Scalar, Nz>& data, const ConstView<Scalar
 /// start, from which the dual active set continues as from the empty set (the dual objective
 /// still rises monotonically). Since w^(q+1) = w^(q) + T_{:q} y_q, every prefix is tested in one
 /// pass of ≈ a² multiply-adds; no factor is updated (dropping bounds from the middle with
-/// Givens rotations was measured dearer than re-adding them: ≈ 4 µs for the first of 54).
+/// Givens rotations was measured dearer than re-adding them: ≈ 2.6 µs for the first of 54). With
+/// a guess of the solution (the warm start: in a controller, the last plan shifted by one
+/// stage), the prefix also ends at the first bound the guess does not hold at the same side: the
+/// plan no longer predicts it, and a bound kept that the iteration must drop again costs
+/// rotations over the whole factor. On the recorded recoveries that cut kept the worst sample at
+/// cold's cost (docs/solver.md §4a).
 /// Returns false — the caller then starts cold, having spent less than a mat-vec — when no
-/// prefix is dual feasible, or when U_A misses b_A by more than √ε (the stored factors no longer
+/// prefix qualifies, or when U_A misses b_A by more than √ε (the stored factors no longer
 /// match M_AA: data changed in place or corrupted).
 template <typename Scalar, int Nz>
 bool StartFromPreviousSet(const BoxQpData<Scalar, Nz>& data, const ConstView<Scalar, Nz>& lb,
-                          const ConstView<Scalar, Nz>& ub, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
+                          const ConstView<Scalar, Nz>& ub, const Scalar* guess, BoxQpWorkspace<Scalar, Nz>& w) noexcept {
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   const int a0 = w.num_active;
   if (a0 < 1 || a0 > Nz) return false;
@@ -92,8 +97,16 @@ bool StartFromPreviousSet(const BoxQpData<Scalar, Nz>& data, const ConstView<Sca
     const int i = w.active_index[p];
     residual[p] = bound_of(i) - w.unconstrained(i);
   }
+  int predicted = a0;  // the prefix the guess still predicts
+  for (int p = 0; guess != nullptr && p < a0; ++p) {
+    const int i = w.active_index[p];
+    if (!(w.side[i] < 0 ? guess[i] <= lb(i) : guess[i] >= ub(i))) {
+      predicted = p;
+      break;
+    }
+  }
   int kept = 0;
-  for (int q = 0; q < a0; ++q) {
+  for (int q = 0; q < predicted; ++q) {
     const Scalar* const tq = t + static_cast<std::ptrdiff_t>(q) * Nz;  // column q of T (rows 0..q)
     Scalar sum = Scalar(0);
     for (int m = 0; m <= q; ++m) sum += tq[m] * residual[m];
