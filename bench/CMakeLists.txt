@@ -36,6 +36,21 @@ target_link_libraries(holdfast-bench-sequence PRIVATE holdfast::runtime holdfast
 target_include_directories(holdfast-bench-sequence PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_compile_options(holdfast-bench-sequence PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 
+# Cost against the horizon (docs/solver.md §4b): koch2017 and BlueROV2 at N = 10 (checked in) and
+# N = 20, 40 (bench/horizon/*.toml, generated into the build tree).
+# Every controller's step is compiled with -O3 -march=native, as the mat-vec unit it is measured in:
+# the N = 10 sources into the benchmark itself, the build-tree ones through their own libraries.
+foreach(name koch2017_n20 koch2017_n40 bluerov2_heavy_n20)
+  holdfast_add_controller(${name} SPEC ${CMAKE_CURRENT_SOURCE_DIR}/horizon/${name}.toml)
+  target_compile_options(holdfast_generated_${name} PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
+endforeach()
+add_executable(holdfast-bench-horizon bench_horizon.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp
+  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy/bluerov2_heavy.cpp)
+target_link_libraries(holdfast-bench-horizon PRIVATE holdfast::runtime holdfast::koch2017_n20 holdfast::koch2017_n40
+  holdfast::bluerov2_heavy_n20 holdfast::warnings)
+target_include_directories(holdfast-bench-horizon PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_compile_options(holdfast-bench-horizon PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
+
 # Records tests/data/qp_sequences: consecutive closed-loop samples of the koch2017 controller's QP
 # with their exact solutions (tests/data/qp_sequences/README.md). Run by hand, not by the tests.
 add_executable(holdfast-record-qp-sequences record_qp_sequences.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp)
