@@ -42,6 +42,15 @@ int Run(int argc, char** argv) {
                s.max_newton_iterations, controller.newton_cap_derived ? " (derived: 2 Nz)" : "", s.max_gradient_iterations,
                controller.gradient_cap_derived ? " (derived: 3 sqrt(cond H))" : "", controller.worst_case_matvecs, nz, nz,
                controller.worst_case_matvecs * 2.0 * nz * nz);
+    if (!controller.newton_cap_derived && s.max_newton_iterations < nz) {
+      // Every add of the dual active set is one iteration: a step whose optimal active set holds
+      // more bounds than the cap ends at it (docs/solver.md §4b: 10-34 of 40 recovery steps at
+      // N = 20 with the cap 80 of the N = 10 specs).
+      fmt::print("holdfast-generate: warning: [solver].max_newton_iterations = {} is below the {} decision variables: a step "
+                 "whose optimal active set holds more bounds than that ends at the cap (status max_iterations); leave the "
+                 "key out (derived: 2 Nz = {}) or raise it\n",
+                 s.max_newton_iterations, nz, 2 * nz);
+    }
     // The worst step on a Cortex-M7 at 480 MHz, from the instruction counts of docs/your-vehicle.md
     // (3.3 instructions per multiply-add of a mat-vec at the caps, 0.6-1.0 cycles each, docs/targets.md).
     double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;
