@@ -18,32 +18,12 @@
 #include "koch2017/koch2017.hpp"
 #include "koch2017_n20/koch2017_n20.hpp"
 #include "koch2017_n40/koch2017_n40.hpp"
+#include "step_timing.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-double MatVecSeconds() {
-  const Eigen::Map<const Eigen::Matrix<double, 60, 60>> h(holdfast::generated::koch2017::problem().hessian);
-  Eigen::Matrix<double, 60, 1> x = Eigen::Matrix<double, 60, 1>::Constant(0.5), y;
-  std::vector<double> blocks;
-  for (int b = 0; b < 2000; ++b) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < 100; ++i) {
-      y.noalias() = h * x;
-      x(0) = y(1) * 1e-9 + 0.5;
-    }
-    blocks.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / 100.0);
-  }
-  volatile double sink = x(0);
-  (void)sink;
-  return Median(blocks);
-}
+using holdfast::bench::Clock;
+using holdfast::bench::Median;
 
 template <typename Controller>
 void Measure(double mv) {
@@ -79,7 +59,7 @@ void Measure(double mv) {
 }  // namespace
 
 int main() {
-  const double mv = MatVecSeconds();
+  const double mv = holdfast::bench::MatVecSeconds(holdfast::generated::koch2017::problem().hessian);
   std::printf("holdfast-bench-horizon: cold step over 40 seeded recovery states; mv = one 60x60 mat-vec (%.3f us)\n\n",
               mv * 1e6);
   std::printf("%-20s %3s %4s %9s | %9s %9s | %8s %8s | %s\n", "controller", "N", "Nz", "RAM B", "median us", "worst us",

@@ -15,40 +15,18 @@
 #include <vector>
 
 #include "closed_loop_sequences.hpp"
+#include "step_timing.hpp"
 
 namespace {
 
 namespace koch = holdfast::generated::koch2017;
-using Clock = std::chrono::steady_clock;
+using holdfast::bench::Clock;
+using holdfast::bench::Median;
 
 struct Sample {
   koch::StateVector state;
   koch::PreviewMatrix preview;
 };
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/// One 60×60 fixed-size mat-vec [s], the median of 2000 blocks of 100.
-double MatVecSeconds() {
-  const Eigen::Map<const Eigen::Matrix<double, 60, 60>> H(koch::problem().hessian);
-  Eigen::Matrix<double, 60, 1> x = Eigen::Matrix<double, 60, 1>::Constant(0.5), y;
-  std::vector<double> blocks;
-  for (int b = 0; b < 2000; ++b) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < 100; ++i) {
-      y.noalias() = H * x;
-      x(0) = y(1) * 1e-9 + 0.5;
-    }
-    blocks.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / 100.0);
-  }
-  volatile double sink = x(0);
-  (void)sink;
-  return Median(blocks);
-}
 
 int ActiveBounds(const koch::Workspace& w) {
   int active = 0;
@@ -64,7 +42,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "holdfast-bench-sequence: repetitions must be a positive integer (got '%s')\n", argv[1]);
     return 2;
   }
-  const double mv = MatVecSeconds();
+  const double mv = holdfast::bench::MatVecSeconds(koch::problem().hessian);
   std::printf("holdfast-bench-sequence: koch2017 step per sample, median of %d repetitions, in mv = one 60x60 "
               "mat-vec of this run (%.3f us)\n\n", repetitions, mv * 1e6);
   std::printf("%-18s %3s %6s | %8s %8s %6s | %s\n", "sample", "k", "active", "cold mv", "seq mv", "ratio",
