@@ -172,7 +172,7 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
       const Scalar ui = minimiser[i];
       w.unconstrained(i) = ui;
       finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
-      inside &= (ui >= lb(i)) & (ui <= ub(i));
+      inside &= static_cast<int>(ui >= lb(i)) & static_cast<int>(ui <= ub(i));  // int &: branch-free
     }
   }
   if (f.given() && (minimiser == nullptr || !finite)) {  // recompute
@@ -183,7 +183,7 @@ SolveInfo Solve(const BoxQpData<Scalar, Nz>& data, LinearTerm<Scalar, Nz> f, con
       const Scalar ui = -w.unconstrained(i);
       w.unconstrained(i) = ui;
       finite &= std::abs(ui) <= std::numeric_limits<Scalar>::max();
-      inside &= (ui >= lb(i)) & (ui <= ub(i));
+      inside &= static_cast<int>(ui >= lb(i)) & static_cast<int>(ui <= ub(i));  // int &: branch-free
     }
   }
   if (!finite) {  // only possible with corrupt data (H, M)

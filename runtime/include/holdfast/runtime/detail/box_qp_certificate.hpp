@@ -60,7 +60,9 @@ template <typename Scalar, int Nz>
 bool ProblemVectorsValid(const Scalar* f, const Scalar* lb, const Scalar* ub, Scalar limit) noexcept {
   bool ok = true;
   for (int i = 0; i < Nz; ++i) {
-    ok &= (std::abs(f[i]) <= limit) & (std::abs(lb[i]) <= limit) & (std::abs(ub[i]) <= limit) & (lb[i] <= ub[i]);
+    // int operands (branch-free; bool & bool draws clang's -Wbitwise-instead-of-logical).
+    ok &= static_cast<int>(std::abs(f[i]) <= limit) & static_cast<int>(std::abs(lb[i]) <= limit) &
+          static_cast<int>(std::abs(ub[i]) <= limit) & static_cast<int>(lb[i] <= ub[i]);
   }
   return ok;
 }

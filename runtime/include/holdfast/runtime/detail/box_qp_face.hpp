@@ -107,7 +107,8 @@ FaceStepResult FaceStep(const BoxQpData<Scalar, Nz>& data, const LinearTerm<Scal
     const Scalar g = w.face_gradient(i);
     const Scalar u = w.face_solution(i);
     const std::int8_t s = w.side[i];
-    kkt &= s == kFree ? (u >= lb(i)) & (u <= ub(i)) : !(lb(i) < ub(i)) || (s < 0 ? g >= Scalar(0) : g <= Scalar(0));
+    kkt &= s == kFree ? static_cast<int>(u >= lb(i)) & static_cast<int>(u <= ub(i))  // int &: branch-free
+                      : static_cast<int>(!(lb(i) < ub(i)) || (s < 0 ? g >= Scalar(0) : g <= Scalar(0)));
   }
   return kkt ? FaceStepResult::kKkt : FaceStepResult::kNotKkt;
 }
