@@ -26,7 +26,7 @@ ConstraintRows BuildConstraintRows(const ControllerSpec& spec, const CondensedQp
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const int nx = qp.num_states, nu = qp.num_inputs, np = qp.num_previewed, N = qp.horizon;
   const int nd = static_cast<int>(disturbance_prediction.cols());
-  const int nz = nu * N, nq = 2 * nx + np * N + nd;
+  const int nz = qp.num_decision_variables(), nq = 2 * nx + np * N + nd;
   ConstraintRows rows;
   // Count first: one row per finite side of a step, a slack per step (the soft rows' first).
   for (const ConstraintSpec& c : spec.constraints) {
@@ -72,7 +72,7 @@ ConstraintRows BuildConstraintRows(const ControllerSpec& spec, const CondensedQp
         if (nd > 0) map.tail(nd) = c.state_coefficients.transpose() * disturbance_prediction.middleRows(row, nx);
         offset += c.state_coefficients.dot(qp.prediction_affine.segment(row, nx));
       }
-      if (k < N) g.segment(k * nu, nu) += c.input_coefficients.transpose();
+      if (k < N) g.segment(qp.BlockOf(k) * nu, nu) += c.input_coefficients.transpose();  // the block that holds step k
       const double scale = c.state_coefficients.cwiseAbs().sum() * qp.prediction_input.cwiseAbs().maxCoeff() +
                            c.input_coefficients.cwiseAbs().sum();
       if (!(g.norm() > 1e-12 * scale)) {

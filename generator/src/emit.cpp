@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace holdfast::gen {
 namespace {
@@ -57,7 +58,7 @@ class Emitter {
   void ConstraintArrays(std::string& out) const {
     const ConstraintRows& rows = *g_.constraints;
     const CondensedQp& qp = c_.stored;
-    const int nz = qp.horizon * qp.num_inputs, ns = rows.num_slacks, nzs = nz + ns;
+    const int nz = qp.num_decision_variables(), ns = rows.num_slacks, nzs = nz + ns;
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(nzs, nzs), m = Eigen::MatrixXd::Zero(nzs, nzs);
     h.topLeftCorner(nz, nz) = qp.hessian;
     m.topLeftCorner(nz, nz) = qp.hessian_inverse;
@@ -169,11 +170,15 @@ class Emitter {
         "///   min ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub,   U = [δu_0; …; δu_{{N−1}}] (thrust deviation from trim)\n"
         "///   f = Fx (x − x_p) + Fr (x_ref − x_p) + Fw vec(preview) + f0\n"
         "///\n"
-        "/// Horizon N = {}, sample time Ts = {} s, {} decision variables, terminal weight {}.\n"
+        "/// Horizon N = {}, sample time Ts = {} s, {} decision variables{}, terminal weight {}.\n"
         "/// Step() runs one controller sample; see holdfast/runtime/mpc_step.hpp for its contract\n"
         "/// (always within the input bounds, never NaN, no heap, no exceptions).\n",
         g_.spec.name, g_.model.name, g_.model.summary, qp.horizon, FormatDouble(g_.spec.sample_time),
-        qp.horizon * qp.num_inputs,
+        qp.num_decision_variables(),
+        qp.blocked() ? fmt::format(" (move blocking: the input held over {} blocks of [{}] steps, δu_j = v_b for the steps j of "
+                                   "block b, U = [v_0; …; v_{}])",
+                                   qp.num_blocks, fmt::join(g_.spec.block_lengths, ", "), qp.num_blocks - 1)
+                     : std::string(),
         g_.spec.terminal == TerminalWeight::kDare ? "DARE" : (g_.spec.terminal == TerminalWeight::kMatrix ? "from the spec" : "Q"));
     out += "\n#include <cstddef>\n\n";
     if (g_.estimator) out += "#include \"holdfast/runtime/estimated_step.hpp\"\n";
@@ -184,7 +189,12 @@ class Emitter {
     out += fmt::format("inline constexpr int kNumInputs = {};\n", qp.num_inputs);
     out += fmt::format("inline constexpr int kNumPreviewed = {};     // previewed disturbance channels\n", qp.num_previewed);
     out += fmt::format("inline constexpr int kHorizon = {};\n", qp.horizon);
-    out += "inline constexpr int kNumDecisionVariables = kNumInputs * kHorizon;\n";
+    if (qp.blocked()) {
+      out += fmt::format("inline constexpr int kNumBlocks = {};     // move blocks: the input is held over each\n", qp.num_blocks);
+      out += "inline constexpr int kNumDecisionVariables = kNumInputs * kNumBlocks;\n";
+    } else {
+      out += "inline constexpr int kNumDecisionVariables = kNumInputs * kHorizon;\n";
+    }
     out += fmt::format("inline constexpr double kSampleTime = {};  // [s]\n", FormatDouble(g_.spec.sample_time));
     out += fmt::format("inline constexpr const char* kInputsDigest = \"{}\";\n\n", g_.digest);
     out += fmt::format("/// State order [{}]; units [{}].\n", Names(g_.model.states), Units(g_.model.states));
@@ -212,7 +222,10 @@ class Emitter {
       for (size_t i = 0; i < rows.row_names.size(); ++i) out += fmt::format("\"{}\"{}", rows.row_names[i], i + 1 < rows.row_names.size() ? ", " : "");
       out += "};\n";
       for (const std::string& line : rows.report) out += "// " + line + "\n";
-      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, kNumRows, kNumSlacks>;\n",
+      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, kNumRows, kNumSlacks{}>;\n",
+                         g_.offset_free ? "kNumEstimated" : "0", qp.blocked() ? ", kNumBlocks" : "");
+    } else if (qp.blocked()) {
+      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, 0, 0, kNumBlocks>;\n",
                          g_.offset_free ? "kNumEstimated" : "0");
     } else if (g_.offset_free) {
       out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, kNumEstimated>;\n";
@@ -414,7 +427,7 @@ class Emitter {
 
   std::string Source() const {
     const auto& qp = c_.stored;  // the data as stored in the controller's scalar
-    const int nz = qp.horizon * qp.num_inputs;
+    const int nz = qp.num_decision_variables();
     std::string out = Banner();
     out += kAvx512WarningGuard;
     out += fmt::format("#include \"{0}/{0}.hpp\"\n\n#include <iterator>\n{1}\n", g_.spec.name, g_.constraints ? "#include <limits>\n" : "");
@@ -425,7 +438,7 @@ class Emitter {
     Array(out, "kInputLower", g_.input_lower.transpose(), "Absolute input lower bounds [input units].");
     Array(out, "kInputUpper", g_.input_upper.transpose(), "Absolute input upper bounds [input units].");
     Eigen::VectorXd lb(nz), ub(nz);
-    for (int j = 0; j < qp.horizon; ++j) {
+    for (int j = 0; j < qp.num_blocks; ++j) {
       lb.segment(j * qp.num_inputs, qp.num_inputs) = g_.input_lower - g_.trim.input;
       ub.segment(j * qp.num_inputs, qp.num_inputs) = g_.input_upper - g_.trim.input;
     }
@@ -435,6 +448,11 @@ class Emitter {
     }
     Array(out, "kDeviationLower", lb.transpose(), "lb = tile(lower − F_trim) over the horizon [input units].");
     Array(out, "kDeviationUpper", ub.transpose(), "ub = tile(upper − F_trim) over the horizon [input units].");
+    if (qp.blocked()) {
+      out += fmt::format("/// First prediction step of each move block (the input is held until the next one starts).\n"
+                         "constexpr int kBlockStart[] = {{{}}};\n\n",
+                         fmt::join(qp.block_start, ", "));
+    }
     Array(out, "kHessian", qp.hessian, "Condensed Hessian H = Γᵀ Q̄ Γ + R̄ (eqs. 3.8/3.11), symmetric positive definite.");
     Array(out, "kHessianInverse", qp.hessian_inverse, "H⁻¹, for the unconstrained minimiser and the active-set solves.");
     Array(out, "kStateMap", qp.state_map, "Fx = Γᵀ Q̄ Φ: f += Fx (x − x_p).");
@@ -492,6 +510,7 @@ class Emitter {
     out += "  p.input_lower = kInputLower;\n  p.input_upper = kInputUpper;\n";
     out += "  p.deviation_lower = kDeviationLower;\n  p.deviation_upper = kDeviationUpper;\n";
     if (g_.spec.rate_limit.size() > 0) out += "  p.rate_limit = kRateLimit;\n";
+    if (qp.blocked()) out += "  p.block_start = kBlockStart;\n";
     out += "  p.hessian = kHessian;\n  p.hessian_inverse = kHessianInverse;\n";
     out += "  p.state_map = kStateMap;\n  p.reference_map = kReferenceMap;\n";
     out += fmt::format("  p.preview_map = {};\n", qp.num_previewed > 0 ? "kPreviewMap" : "nullptr");

@@ -93,7 +93,8 @@ GeneratedController Generate(const ControllerSpec& spec) {
       break;
     }
   }
-  g.qp = Condense(g.discrete, spec.previewed_channels, spec.state_weight, spec.input_weight, g.terminal_weight, spec.horizon);
+  g.qp = Condense(g.discrete, spec.previewed_channels, spec.state_weight, spec.input_weight, g.terminal_weight, spec.horizon,
+                  spec.block_lengths);
   if (spec.offset_free) {
     Eigen::MatrixXd input_matrix = g.continuous.input;
     for (int i : spec.disabled_inputs) input_matrix.col(i).setZero();
@@ -112,7 +113,7 @@ GeneratedController Generate(const ControllerSpec& spec) {
   }
 
   // Iteration caps the spec left out, and the float accuracy check (docs/spec.md, [solver]).
-  const int nz = g.qp.horizon * g.qp.num_inputs;
+  const int nz = g.qp.num_decision_variables();
   const double condition = g.qp.eigenvalue_max / g.qp.eigenvalue_min;
   if (g.spec.max_newton_iterations == kDerivedCap) {
     g.spec.max_newton_iterations = DerivedNewtonCap(nz);
@@ -156,7 +157,8 @@ std::size_t ControllerWorkspaceBytes(const GeneratedController& g) {
   return runtime::MpcWorkspaceBytes(qp.num_states, qp.num_inputs, qp.num_previewed, qp.horizon,
                                     g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0,
                                     g.spec.scalar == ScalarType::kFloat ? sizeof(float) : sizeof(double),
-                                    g.constraints ? g.constraints->num_rows : 0, g.constraints ? g.constraints->num_slacks : 0);
+                                    g.constraints ? g.constraints->num_rows : 0, g.constraints ? g.constraints->num_slacks : 0,
+                                    qp.num_blocks);
 }
 
 int DerivedNewtonCap(int num_variables) {

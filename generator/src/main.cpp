@@ -33,7 +33,7 @@ int Run(int argc, char** argv) {
   if (!quiet) {
     const auto& qp = controller.qp;
     const std::size_t workspace = holdfast::gen::ControllerWorkspaceBytes(controller);
-    const int nz = qp.horizon * qp.num_inputs;
+    const int nz = qp.num_decision_variables();
     fmt::print("holdfast-generate: {} -> {} ({} variables, trim residual {:.2g}, cond(H) = {:.4g}, workspace {} bytes of RAM)\n",
                spec_path, out_folder, nz, controller.trim.residual, qp.eigenvalue_max / qp.eigenvalue_min, workspace);
     const auto& s = controller.spec;

@@ -91,8 +91,9 @@ void AddOffsetFreeTerms(const OffsetFreeDesign& design, const ControllerSpec& sp
   // ΓᵀQ̄ from the stored maps: Fx = ΓᵀQ̄Φ, so rebuild Q̄ from the spec's weights instead.
   for (int j = 0; j < N; ++j) Qbar.block(j * nx, j * nx, nx, nx) = (j == N - 1) ? qp.terminal_weight : spec.state_weight;
   const Eigen::MatrixXd GtQ = qp.prediction_input.transpose() * Qbar;
-  Eigen::MatrixXd Fs = Eigen::MatrixXd::Zero(N * nu, nu);
-  for (int j = 0; j < N; ++j) Fs.middleRows(j * nu, nu) = -spec.input_weight;
+  // −Eᵀ (1_N ⊗ R): the input target's term, −L_b R per block (−R per step without blocking).
+  Eigen::MatrixXd Fs = Eigen::MatrixXd::Zero(qp.num_decision_variables(), nu);
+  for (int j = 0; j < N; ++j) Fs.middleRows(qp.BlockOf(j) * nu, nu) -= spec.input_weight;
   qp.disturbance_map = GtQ * lambda_d + Fs * design.target_disturbance;
   if (np > 0) qp.preview_map.middleCols((N - 1) * np, np) += Fs * design.target_preview;
   qp.reference_map += Fs * design.target_reference;

@@ -73,7 +73,7 @@ SolverConstants ComputeSolverConstants(const CondensedQp& qp, ScalarType scalar,
   c.linear_term_constant_error = RoundUpTo(gamma * s.constant_term.cwiseAbs().maxCoeff() * (1.0 + 1e-6), is_float);
 
   c.workspace_bytes = runtime::MpcWorkspaceBytes(s.num_states, s.num_inputs, s.num_previewed, s.horizon, num_estimated,
-                                                 is_float ? sizeof(float) : sizeof(double));
+                                                 is_float ? sizeof(float) : sizeof(double), 0, 0, s.num_blocks);
   return c;
 }
 

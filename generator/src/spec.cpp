@@ -411,18 +411,47 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
 
   // [horizon]
   const toml::table* horizon = r.Table("horizon", true);
-  r.RejectUnknownKeys(*horizon, "horizon", {"sample_time", "steps"});
+  r.RejectUnknownKeys(*horizon, "horizon", {"sample_time", "steps", "blocks"});
   spec.sample_time = r.Number(horizon, "horizon", "sample_time", nullptr, "set the sample time Ts in seconds, e.g. sample_time = 0.2");
   if (!(spec.sample_time > 0.0)) Fail(path, "[horizon].sample_time", fmt::format("must be positive, got {}", spec.sample_time),
                                       "set the sample time Ts in seconds, e.g. 0.2");
   const long steps = r.Integer(horizon, "horizon", "steps", nullptr, "set the prediction horizon N, e.g. steps = 10");
   if (steps <= 0) Fail(path, "[horizon].steps", fmt::format("must be positive, got {}", steps), "set the prediction horizon N >= 1, e.g. 10");
-  if (steps * nu > kMaxDecisionVariables) {
-    Fail(path, "[horizon].steps",
-         fmt::format("N = {} gives {} decision variables ({} inputs each step), more than the limit of {} "
+  if (steps > kMaxHorizonSteps) {
+    Fail(path, "[horizon].steps", fmt::format("N = {} is above the limit of {} prediction steps", steps, kMaxHorizonSteps),
+         fmt::format("shorten the horizon to at most {} steps or lengthen the sample time", kMaxHorizonSteps));
+  }
+  // Move blocking: the input is held over each block, so the QP has nu variables per block.
+  long decision_stages = steps;
+  if (const toml::node* blocks = horizon->get("blocks")) {
+    const toml::array* a = blocks->as_array();
+    const std::string fix = fmt::format("give the block lengths in prediction steps, positive integers summing to steps = {}, "
+                                        "e.g. blocks = [1, 1, 2, 4, ...]", steps);
+    if (a == nullptr || a->empty()) Fail(path, "[horizon].blocks", fmt::format("expected an array of integers, got {}", Describe(*blocks)), fix);
+    long sum = 0;
+    for (size_t k = 0; k < a->size(); ++k) {
+      const toml::node& entry = *a->get(k);
+      if (!entry.is_integer() || *entry.value<int64_t>() <= 0) {
+        Fail(path, fmt::format("[horizon].blocks[{}]", k), fmt::format("expected a positive integer, got {}", Describe(entry)), fix);
+      }
+      sum += static_cast<long>(*entry.value<int64_t>());
+      spec.block_lengths.push_back(static_cast<int>(*entry.value<int64_t>()));
+    }
+    if (sum != steps) {
+      Fail(path, "[horizon].blocks", fmt::format("the {} block lengths sum to {}, not to steps = {}", a->size(), sum, steps), fix);
+    }
+    decision_stages = static_cast<long>(a->size());
+  }
+  if (decision_stages * nu > kMaxDecisionVariables) {
+    const long nz = decision_stages * nu;
+    Fail(path, spec.block_lengths.empty() ? "[horizon].steps" : "[horizon].blocks",
+         fmt::format("{} {} give {} decision variables ({} inputs each), more than the limit of {} "
                      "(the emitted Hessian and its inverse would take {} KiB each)",
-                     steps, steps * nu, nu, kMaxDecisionVariables, steps * nu * steps * nu * 8 / 1024),
-         fmt::format("shorten the horizon to at most {} steps or lengthen the sample time", kMaxDecisionVariables / nu));
+                     decision_stages, spec.block_lengths.empty() ? "steps" : "blocks", nz, nu, kMaxDecisionVariables, nz * nz * 8 / 1024),
+         spec.block_lengths.empty()
+             ? fmt::format("shorten the horizon to at most {} steps, lengthen the sample time or hold the input over blocks "
+                           "([horizon].blocks, docs/spec.md)", kMaxDecisionVariables / nu)
+             : fmt::format("use at most {} blocks (longer ones)", kMaxDecisionVariables / nu));
   }
   spec.horizon = static_cast<int>(steps);
 

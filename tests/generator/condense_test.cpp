@@ -2,6 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "holdfast/gen/condense.hpp"
 #include "holdfast/gen/generate.hpp"
@@ -99,6 +102,105 @@ TEST_CASE("Condense: the condensed optimum equals the full-space KKT solution") 
   rhs << -q, e;
   const Eigen::VectorXd z = K.partialPivLu().solve(rhs);
   CHECK((z.head(N * nu) - U).cwiseAbs().maxCoeff() < 1e-6 * (1.0 + U.cwiseAbs().maxCoeff()));
+}
+
+
+// Move blocking: the blocked QP is the full one restricted to held inputs, U_full = E V.
+const char* kBlockingSpec = R"(
+[controller]
+name = "blocking"
+[model]
+name = "koch2017"
+[horizon]
+sample_time = 0.2
+steps = 12
+[weights]
+state = [0, 0, 0, 0, 0, 0, 5, 5, 10, 1, 40, 1]
+input = 5e-7
+terminal = "dare"
+[preview]
+channels = ["w1", "w5"]
+[offset_free]
+channels = ["w3", "w5"]
+state_noise = [1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6]
+disturbance_noise = 1e-2
+measurement_noise = [1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4]
+)";
+
+GeneratedController GenerateWithBlocks(const std::string& blocks) {
+  std::string text(kBlockingSpec);
+  if (!blocks.empty()) text.replace(text.find("steps = 12"), 10, "steps = 12\nblocks = " + blocks);
+  return Generate(ParseSpecText(text, "blocking.toml"));
+}
+
+/// E (N·nu × B·nu): step j takes the input of the block that holds it.
+Eigen::MatrixXd BlockingMatrix(const CondensedQp& qp) {
+  const int nu = qp.num_inputs;
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(qp.horizon * nu, qp.num_decision_variables());
+  for (int j = 0; j < qp.horizon; ++j) e.block(j * nu, qp.BlockOf(j) * nu, nu, nu).setIdentity();
+  return e;
+}
+
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+TEST_CASE("Condense: move blocking gives the full QP restricted to held inputs, H_V = Eᵀ H E and every map Eᵀ F") {
+  const GeneratedController full = GenerateWithBlocks("");
+  const GeneratedController blocked = GenerateWithBlocks("[1, 2, 3, 6]");
+  const CondensedQp& f = full.qp;
+  const CondensedQp& b = blocked.qp;
+  REQUIRE(b.num_blocks == 4);
+  CHECK(b.block_start == std::vector<int>{0, 1, 3, 6});
+  CHECK(b.blocked());
+  CHECK_FALSE(f.blocked());
+  CHECK(b.BlockOf(0) == 0);
+  CHECK(b.BlockOf(2) == 1);
+  CHECK(b.BlockOf(5) == 2);
+  CHECK(b.BlockOf(11) == 3);
+  CHECK_THROWS_AS(static_cast<void>(b.BlockOf(12)), std::out_of_range);
+  const Eigen::MatrixXd e = BlockingMatrix(b);
+  REQUIRE(b.hessian.rows() == 4 * b.num_inputs);
+  // Two orders of summation of the same products: rounding only (≈ 1e-15 relative).
+  CHECK(RelativeError(b.hessian, e.transpose() * f.hessian * e) < 1e-12);
+  CHECK(RelativeError(b.prediction_input, f.prediction_input * e) < 1e-12);
+  CHECK(RelativeError(b.state_map, e.transpose() * f.state_map) < 1e-12);
+  CHECK(RelativeError(b.reference_map, e.transpose() * f.reference_map) < 1e-12);
+  CHECK(RelativeError(b.preview_map, e.transpose() * f.preview_map) < 1e-12);
+  CHECK(RelativeError(b.constant_term, e.transpose() * f.constant_term) < 1e-12);
+  // The offset-free input target's term (−L_b R per block) and the disturbance prediction.
+  CHECK(RelativeError(b.disturbance_map, e.transpose() * f.disturbance_map) < 1e-12);
+  CHECK(RelativeError(b.hessian * b.hessian_inverse, Eigen::MatrixXd::Identity(b.hessian.rows(), b.hessian.cols())) < 1e-9);
+  // The preview keeps its N columns per channel.
+  CHECK(b.preview_map.cols() == f.preview_map.cols());
+}
+
+TEST_CASE("Condense: blocks of one step each are no blocking, bit for bit") {
+  const GeneratedController full = GenerateWithBlocks("");
+  const GeneratedController ones = GenerateWithBlocks("[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]");
+  CHECK_FALSE(ones.qp.blocked());
+  CHECK(ones.qp.hessian == full.qp.hessian);
+  CHECK(ones.qp.hessian_inverse == full.qp.hessian_inverse);
+  CHECK(ones.qp.state_map == full.qp.state_map);
+  CHECK(ones.qp.preview_map == full.qp.preview_map);
+  CHECK(ones.qp.disturbance_map == full.qp.disturbance_map);
+  CHECK(ones.qp.constant_term == full.qp.constant_term);
+}
+
+TEST_CASE("Condense: malformed blocks are refused with the fix") {
+  const auto& g = Koch2017Controller();
+  const auto message = [&](const std::vector<int>& blocks) {
+    try {
+      static_cast<void>(Condense(g.discrete, g.spec.previewed_channels, g.spec.state_weight, g.spec.input_weight,
+                                 g.terminal_weight, 10, blocks));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message({5, 4}).find("sum to 9, not to the horizon 10") != std::string::npos);
+  CHECK(message({5, 0, 5}).find("block length 0 is not positive") != std::string::npos);
+  CHECK(message({5, 5}).empty());
 }
 
 }  // namespace

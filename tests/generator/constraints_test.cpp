@@ -74,13 +74,20 @@ void CheckRowsAgainstSimulation(const GeneratedController& g) {
   const ConstraintRows& rows = *g.constraints;
   const int nx = g.qp.num_states, nu = g.qp.num_inputs, np = g.qp.num_previewed, N = g.qp.horizon;
   const int nd = g.offset_free ? static_cast<int>(g.offset_free->channels.size()) : 0;
-  const int nz = nu * N, nq = 2 * nx + np * N + nd;
+  // U holds one input per move block (per step without blocking); the simulation applies block b's
+  // input at each of its steps.
+  const int nz = g.qp.num_decision_variables(), nq = 2 * nx + np * N + nd;
   std::mt19937 rng(17);
   std::normal_distribution<double> normal;
   for (int trial = 0; trial < 20; ++trial) {
-    Eigen::VectorXd dx0(nx), u(nz), w(np * N), d(nd);
+    Eigen::VectorXd dx0(nx), v(nz), u(nu * N), w(np * N), d(nd);
     for (int i = 0; i < nx; ++i) dx0(i) = 0.3 * normal(rng);
-    for (int i = 0; i < nz; ++i) u(i) = 10.0 * normal(rng);
+    for (int i = 0; i < nz; ++i) v(i) = 10.0 * normal(rng);
+    int block = 0;
+    for (int k = 0; k < N; ++k) {
+      if (block + 1 < g.qp.num_blocks && k == g.qp.block_start[static_cast<size_t>(block + 1)]) ++block;
+      u.segment(k * nu, nu) = v.segment(block * nu, nu);
+    }
     for (int i = 0; i < np * N; ++i) w(i) = 5.0 * normal(rng);
     for (int i = 0; i < nd; ++i) d(i) = 2.0 * normal(rng);
     Eigen::VectorXd z = Eigen::VectorXd::Zero(nq);
@@ -103,7 +110,7 @@ void CheckRowsAgainstSimulation(const GeneratedController& g) {
         const int sides = (std::isfinite(c.lower) ? 1 : 0) + (std::isfinite(c.upper) ? 1 : 0);
         for (int side = 0; side < sides; ++side, ++r) {
           CAPTURE(rows.row_names[static_cast<size_t>(r)]);
-          const double value = rows.matrix.row(r).head(nz).dot(u) + rows.offset(r) + rows.parameter_map.row(r).dot(z);
+          const double value = rows.matrix.row(r).head(nz).dot(v) + rows.offset(r) + rows.parameter_map.row(r).dot(z);
           CHECK(value == doctest::Approx(signal).epsilon(1e-9).scale(1.0));
         }
       }
@@ -143,6 +150,21 @@ TEST_CASE("Constraints: offset-free rows see the disturbance states") {
   const GeneratedController g = Generate(ParseSpecText(spec, "rows_of.toml"));
   REQUIRE(g.offset_free.has_value());
   CheckRowsAgainstSimulation(g);
+}
+
+TEST_CASE("Constraints: with move blocking each row sees the input of the block that holds its step (plain and offset-free)") {
+  // 8 steps in blocks [1, 3, 4]: a row at step k has block BlockOf(k)'s input, its states the held inputs.
+  const std::string blocked = [] {
+    std::string base(kBase);
+    base.replace(base.find("steps = 8"), 9, "steps = 8\nblocks = [1, 3, 4]");
+    return base;
+  }();
+  const GeneratedController g = Generate(ParseSpecText(blocked + kConstraints, "rows_blocked.toml"));
+  REQUIRE(g.qp.num_decision_variables() == 3 * g.qp.num_inputs);
+  CheckRowsAgainstSimulation(g);
+  const GeneratedController of = Generate(ParseSpecText(blocked + "[offset_free]\nchannels = [\"w3\", \"w5\"]\n" + kConstraints,
+                                                        "rows_blocked_of.toml"));
+  CheckRowsAgainstSimulation(of);
 }
 
 TEST_CASE("Constraints: spec errors name the constraint, the field and the fix") {

@@ -205,8 +205,9 @@ TEST_CASE("Spec error: a duplicate key is a syntax error with its line") {
 
 TEST_CASE("Spec error: a horizon whose arrays pass the size limit is rejected") {
   const std::string m = GenerateError(Replace(kValidSpec, "steps = 10", "steps = 41"));
-  CHECK(m.find("N = 41 gives 246 decision variables") != std::string::npos);
+  CHECK(m.find("41 steps give 246 decision variables") != std::string::npos);
   CHECK(m.find("at most 40 steps") != std::string::npos);
+  CHECK(m.find("[horizon].blocks") != std::string::npos);  // the other way out: move blocking
 }
 
 // Each case below: its field, the bad value and the fix, in its own message.
@@ -214,6 +215,28 @@ void CheckMessage(const std::string& m, std::initializer_list<const char*> parts
   CAPTURE(m);
   CHECK(m.rfind("bad.toml: ", 0) == 0);
   for (const char* part : parts) CHECK_MESSAGE(m.find(part) != std::string::npos, part);
+}
+
+TEST_CASE("Spec error: move blocks that do not sum to the horizon, are not positive integers or give too many variables") {
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [2, 3, 4]")),
+               {"[horizon].blocks", "sum to 9, not to steps = 10", "positive integers summing to steps = 10"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [5, 0, 5]")),
+               {"[horizon].blocks[1]", "expected a positive integer, got 0"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [5, 2.5, 2.5]")),
+               {"[horizon].blocks[1]", "expected a positive integer, got 2.5"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = 5")),
+               {"[horizon].blocks", "expected an array of integers, got 5"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = []")),
+               {"[horizon].blocks", "expected an array of integers"});
+  // 82 steps in 41 blocks of 2: 246 variables, over the limit; 80 in 40 blocks is accepted.
+  std::string blocks41 = "[2";
+  for (int b = 1; b < 41; ++b) blocks41 += ", 2";
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 82\nblocks = " + blocks41 + "]")),
+               {"[horizon].blocks", "41 blocks give 246 decision variables", "at most 40 blocks"});
+  std::string blocks40 = "[2";
+  for (int b = 1; b < 40; ++b) blocks40 += ", 2";
+  CHECK(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 80\nblocks = " + blocks40 + "]")).empty());
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 1001")), {"[horizon].steps", "above the limit of 1000"});
 }
 
 TEST_CASE("Spec error: [solver] iteration caps outside [0, 100000] are rejected") {

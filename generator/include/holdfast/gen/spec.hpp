@@ -55,6 +55,9 @@ struct ControllerSpec {
   Eigen::VectorXd operating_state;   ///< x_p, linearisation state [model state units]
   double sample_time = 0.0;          ///< Ts [s]
   int horizon = 0;                   ///< N, prediction steps
+  /// Move blocking ([horizon].blocks): the input is held over each block of this many steps (sum N);
+  /// empty: every step is its own block.
+  std::vector<int> block_lengths;
 
   Eigen::MatrixXd state_weight;      ///< Q (nx × nx), symmetric positive semidefinite
   Eigen::MatrixXd input_weight;      ///< R (nu × nu), symmetric positive definite

@@ -28,16 +28,16 @@
 
 namespace holdfast::runtime {
 
-template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int MaxDelay, int MaxReadings>
-[[nodiscard]] StepInfo EstimatedStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& problem,
+template <bool ComputationDelay = false, typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int Nb, int MaxDelay, int MaxReadings>
+[[nodiscard]] StepInfo EstimatedStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>& problem,
                                      const EstimatorModel<Scalar, Nx + Nd, Nu, Np>& model, const Reading<Scalar>* readings, int count,
-                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
-                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
+                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_reference,
+                                     const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::PreviewMatrix& preview,
                                      EstimatorWorkspace<Scalar, Nx + Nd, Nu, Np, MaxDelay, MaxReadings>& estimator,
-                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& workspace,
-                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust,
+                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::Workspace& workspace,
+                                     typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::InputVector& thrust,
                                      EstimatorInfo* estimator_info = nullptr) noexcept {
-  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>;
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>;
   EstimatorInfo update = EstimatorUpdate(model, readings, count, estimator);
   const Eigen::Map<const typename Problem::StateVector> x_p(problem.operating_state);
   const Eigen::Map<const typename Problem::InputVector> trim(problem.trim_input);

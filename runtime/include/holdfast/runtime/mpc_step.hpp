@@ -28,7 +28,8 @@
 /// - Rate limits (when the spec gives [inputs].rate_limit Δ): the returned thrust satisfies
 ///   |F[k] − F[k−1]| ≤ Δ exactly (unless run-time bounds, MpcSetInputBounds(), exclude the
 ///   reachable set: they win), because stage 0 of the QP is boxed by F[k−1] ± Δ; stage j of
-///   the plan is boxed by the reachable set F[k−1] ± (j+1)Δ (docs/solver.md, "Rate limits").
+///   the plan is boxed by the reachable set F[k−1] ± (j+1)Δ (docs/solver.md, "Rate limits"); with
+///   move blocking, block b by the set reachable at its first step, F[k−1] ± (block_start[b]+1)Δ.
 ///   F[k−1] is the thrust this step returned last time (the trim after MpcReset()); a caller
 ///   whose actuators did something else writes it into Workspace::previous_thrust. That value is
 ///   sanitised before use: a non-finite entry is taken as the trim thrust, and every entry is
@@ -38,7 +39,8 @@
 /// - kSolvedInaccurate (double): the QP was solved, but at this input size the rounding of its
 ///   data alone (K z + k0 or f) exceeds the tolerance; StepInfo::optimality includes it. Safe.
 /// - Warm start: the previous solution shifted by one stage (last stage repeated) seeds the
-///   solver's active set; MpcReset() forgets it. A warm start that is not finite or beyond the
+///   solver's active set; with move blocking by one prediction step (block b takes the last plan's
+///   input at step block_start[b] + 1); MpcReset() forgets it. A warm start that is not finite or beyond the
 ///   solver's input limit (memory corruption, a caller's write) is not used: the solve is cold.
 ///   Hot start: when the last box solve ended in the dual active set, the next one starts from the
 ///   longest leading part of its working set that still has multipliers of the right sign, with
@@ -118,22 +120,24 @@ inline constexpr double kSignalLimit = 1e6;
 
 /// sizeof of MpcProblem<…>::Workspace for these sizes and sizeof(Scalar) (4 or 8), on every
 /// target and with any Eigen flags; the generator emits it and every generated header asserts it.
-/// nc, ns: the constraint rows and slacks of a constrained controller (0 for box-only ones).
+/// nc, ns: the constraint rows and slacks of a constrained controller (0 for box-only ones); nb: the
+/// move blocks (0: n, no blocking).
 constexpr std::size_t MpcWorkspaceBytes(int nx, int nu, int np, int n, int nd, std::size_t scalar_bytes, int nc = 0,
-                                        int ns = 0) noexcept {
+                                        int ns = 0, int nb = 0) noexcept {
   const auto padded = [](std::size_t bytes) { return (bytes < 1 ? 64 : (bytes + 63) / 64 * 64); };
   const auto s = scalar_bytes;
-  const auto nz = static_cast<std::size_t>(nu) * static_cast<std::size_t>(n);
+  const int stages = nb > 0 ? nb : n;
+  const auto nz = static_cast<std::size_t>(nu) * static_cast<std::size_t>(stages);
   const auto nq = 2 * static_cast<std::size_t>(nx) + static_cast<std::size_t>(np) * static_cast<std::size_t>(n) +
                   static_cast<std::size_t>(nd);
   std::size_t rows = 0;
   if (nc > 0) {
     // The soft solver's scratch overlays the hard one's (RowStorage): the larger of the two.
-    rows = (ns > 0 ? RowsQpWorkspaceBytes(nu * n + ns, nc, s) + 4 * padded((nz + static_cast<std::size_t>(ns)) * s)
-                   : RowsQpWorkspaceBytes(nu * n, nc, s)) +
+    rows = (ns > 0 ? RowsQpWorkspaceBytes(nu * stages + ns, nc, s) + 4 * padded((nz + static_cast<std::size_t>(ns)) * s)
+                   : RowsQpWorkspaceBytes(nu * stages, nc, s)) +
            2 * padded(static_cast<std::size_t>(nc) * s);
   }
-  return rows + BoxQpWorkspaceBytes(nu * n, s) + 6 * padded(nz * s) + padded(nq * s) + 4 * padded(static_cast<std::size_t>(nu) * s) +
+  return rows + BoxQpWorkspaceBytes(nu * stages, s) + 6 * padded(nz * s) + padded(nq * s) + 4 * padded(static_cast<std::size_t>(nu) * s) +
          padded(static_cast<std::size_t>(nx) * s) + padded(static_cast<std::size_t>(nd) * s) +
          padded(static_cast<std::size_t>(np) * s) + 64;
 }
@@ -183,7 +187,11 @@ struct RowStorage<Scalar, Nz, 0, 0> {};
 /// inputs, row_lower ≤ G [U; s] + o(z) ≤ row_upper, o(z) = row_offset + row_parameter_map z, and
 /// Ns ≥ 0 slacks s ≥ 0 for its soft rows, priced ρ per unit and ½ q s² in the QP (docs/spec.md,
 /// [[constraints]]; docs/solver.md §9a).
-template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0, int Nc = 0, int Ns = 0>
+///
+/// Move blocking (Nb < N, docs/spec.md [horizon].blocks): the input is held over each of Nb blocks of
+/// the N prediction steps, U = [v_0; …; v_{Nb−1}] has Nu·Nb entries and block b starts at step
+/// block_start[b]; the preview still has N columns. Without blocking Nb = N (block b = step b).
+template <typename Scalar_, int Nx, int Nu, int Np, int N, int Nd = 0, int Nc = 0, int Ns = 0, int Nb = N>
 struct MpcProblem {
   using Scalar = Scalar_;
   static constexpr int kNumStates = Nx;
@@ -191,7 +199,9 @@ struct MpcProblem {
   static constexpr int kNumPreviewed = Np;
   static constexpr int kHorizon = N;
   static constexpr int kNumEstimated = Nd;  ///< offset-free disturbance states (0: plain MPC)
-  static constexpr int kNumDecisionVariables = Nu * N;
+  static constexpr int kNumBlocks = Nb;  ///< decision stages (move blocks); N without blocking
+  static_assert(Nb >= 1 && Nb <= N, "MpcProblem: 1 <= Nb <= N");
+  static constexpr int kNumDecisionVariables = Nu * Nb;
   static constexpr int kNumRows = Nc;      ///< constraint rows (0: box only)
   static constexpr int kNumSlacks = Ns;    ///< slacks of the soft rows
   static_assert(Nc >= 0 && Ns >= 0 && Ns <= Nc, "MpcProblem: 0 <= Ns <= Nc");
@@ -199,21 +209,21 @@ struct MpcProblem {
   using StateVector = Eigen::Matrix<Scalar, Nx, 1>;
   using InputVector = Eigen::Matrix<Scalar, Nu, 1>;
   using PreviewMatrix = Eigen::Matrix<Scalar, Np, N>;  ///< column j: previewed disturbance at step j
-  using DecisionVector = Eigen::Matrix<Scalar, Nu * N, 1>;
+  using DecisionVector = Eigen::Matrix<Scalar, Nu * Nb, 1>;
 
   /// Caller-owned memory of one controller instance; its layout does not depend on Eigen's
   /// vectorisation flags (box_qp_types.hpp), sizeof = MpcWorkspaceBytes(…).
-  struct Workspace : detail::RowStorage<Scalar, Nu * N, Ns, Nc> {
+  struct Workspace : detail::RowStorage<Scalar, Nu * Nb, Ns, Nc> {
     template <int Size>
     using Vector = WorkVector<Scalar, Size>;
-    BoxQpWorkspace<Scalar, Nu * N> solver;
-    alignas(64) Vector<Nu * N> linear;         ///< f of the last step that formed it (see MpcStep)
-    alignas(64) Vector<Nu * N> solution;       ///< U* of the last step
-    alignas(64) Vector<Nu * N> warm_start;     ///< shifted previous solution
-    alignas(64) Vector<Nu * N> lower;          ///< the bounds of the last step's QP (deviation from trim)
-    alignas(64) Vector<Nu * N> upper;
+    BoxQpWorkspace<Scalar, Nu * Nb> solver;
+    alignas(64) Vector<Nu * Nb> linear;         ///< f of the last step that formed it (see MpcStep)
+    alignas(64) Vector<Nu * Nb> solution;       ///< U* of the last step
+    alignas(64) Vector<Nu * Nb> warm_start;     ///< shifted previous solution
+    alignas(64) Vector<Nu * Nb> lower;          ///< the bounds of the last step's QP (deviation from trim)
+    alignas(64) Vector<Nu * Nb> upper;
     alignas(64) Vector<kNumParameters> parameters;  ///< z of the unconstrained map
-    alignas(64) Vector<Nu * N> unconstrained;  ///< K z + k0 of the last step
+    alignas(64) Vector<Nu * Nb> unconstrained;  ///< K z + k0 of the last step
     alignas(64) Vector<Nu> previous_thrust = Vector<Nu>::Zero();  ///< F[k−1], absolute (rate limits)
     /// Run-time absolute bounds (MpcSetInputBounds(): a thruster known to be dead, derated), within
     /// the spec's; used only with has_input_bounds.
@@ -234,25 +244,28 @@ struct MpcProblem {
   const Scalar* trim_input = nullptr;        ///< F_trim (Nu)
   const Scalar* input_lower = nullptr;       ///< absolute bounds (Nu)
   const Scalar* input_upper = nullptr;
-  const Scalar* deviation_lower = nullptr;   ///< lb = tile(lower − F_trim) (Nu·N)
-  const Scalar* deviation_upper = nullptr;   ///< ub (Nu·N)
+  const Scalar* deviation_lower = nullptr;   ///< lb = tile(lower − F_trim) (Nu·Nb)
+  const Scalar* deviation_upper = nullptr;   ///< ub (Nu·Nb)
+  /// Move blocking: the first prediction step of each block (Nb, increasing from 0); nullptr
+  /// without blocking (block b is step b).
+  const int* block_start = nullptr;
   const Scalar* rate_limit = nullptr;        ///< Δ per sample (Nu), nullptr: no rate limit
-  const Scalar* hessian = nullptr;           ///< H (Nu·N × Nu·N)
+  const Scalar* hessian = nullptr;           ///< H (Nu·Nb × Nu·Nb)
   const Scalar* hessian_inverse = nullptr;   ///< H⁻¹
-  const Scalar* state_map = nullptr;         ///< Fx (Nu·N × Nx)
-  const Scalar* reference_map = nullptr;     ///< Fr (Nu·N × Nx)
-  const Scalar* preview_map = nullptr;       ///< Fw (Nu·N × Np·N), nullptr when Np = 0
-  const Scalar* constant_term = nullptr;     ///< f0 (Nu·N)
+  const Scalar* state_map = nullptr;         ///< Fx (Nu·Nb × Nx)
+  const Scalar* reference_map = nullptr;     ///< Fr (Nu·Nb × Nx)
+  const Scalar* preview_map = nullptr;       ///< Fw (Nu·Nb × Np·N), nullptr when Np = 0
+  const Scalar* constant_term = nullptr;     ///< f0 (Nu·Nb)
   // The unconstrained minimiser as one map (generator/include/holdfast/gen/unconstrained.hpp).
-  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·N × kNumParameters), column-major
-  const Scalar* unconstrained_constant = nullptr;     ///< k0 (Nu·N)
+  const Scalar* unconstrained_map = nullptr;          ///< K (Nu·Nb × kNumParameters), column-major
+  const Scalar* unconstrained_constant = nullptr;     ///< k0 (Nu·Nb)
   const Scalar* unconstrained_column_error = nullptr; ///< c_j (kNumParameters)
   Scalar unconstrained_constant_error = Scalar(0);    ///< c_0
   // The rounding of f as computed by the step: |fl(f)_i − f_i| ≤ Σ_j d_j |z_j| + d_0.
   const Scalar* linear_term_column_error = nullptr;   ///< d_j (kNumParameters)
   Scalar linear_term_constant_error = Scalar(0);      ///< d_0
   // Offset-free data (nullptr when Nd = 0).
-  const Scalar* disturbance_map = nullptr;   ///< Fd (Nu·N × Nd)
+  const Scalar* disturbance_map = nullptr;   ///< Fd (Nu·Nb × Nd)
   const Scalar* observer_state = nullptr;    ///< A (Nx × Nx)
   const Scalar* observer_input = nullptr;    ///< B (Nx × Nu)
   const Scalar* observer_preview = nullptr;  ///< W_p (Nx × Np)
@@ -267,15 +280,15 @@ struct MpcProblem {
   int max_gradient_iterations = 0;
   Scalar tolerance = Scalar(0);              ///< bound on ‖U − U*‖₂ [input units]
   // Constraint rows (nullptr when Nc = 0): row_lower ≤ G U + o(z) ≤ row_upper, every row hard.
-  const Scalar* row_matrix = nullptr;          ///< G (Nc × Nu·N), row-major
-  const Scalar* row_inverse_hessian = nullptr; ///< H⁻¹ Gᵀ (Nu·N × Nc), column-major
+  const Scalar* row_matrix = nullptr;          ///< G (Nc × Nu·Nb), row-major
+  const Scalar* row_inverse_hessian = nullptr; ///< H⁻¹ Gᵀ (Nu·Nb × Nc), column-major
   const Scalar* row_gram = nullptr;            ///< G H⁻¹ Gᵀ (Nc × Nc, symmetric)
   const Scalar* row_parameter_map = nullptr;   ///< (Nc × kNumParameters), row-major: o(z) − row_offset
   const Scalar* row_offset = nullptr;          ///< (Nc)
   const Scalar* row_lower = nullptr;           ///< (Nc), −infinity: no lower bound
   const Scalar* row_upper = nullptr;           ///< (Nc), +infinity: no upper bound
   const Scalar* row_norm1 = nullptr;           ///< Σ_k |G_rk| over the U part (Nc): the interior test's margin
-  // Soft rows (nullptr when Ns = 0): the QP in [U; s], Nzs = Nu·N + Ns, G_s = [G, ±E] (a soft
+  // Soft rows (nullptr when Ns = 0): the QP in [U; s], Nzs = Nu·Nb + Ns, G_s = [G, ±E] (a soft
   // row's slack enters with + on its lower side, − on its upper side).
   const Scalar* row_price = nullptr;           ///< ρ of each row's slack (Nc), +infinity for a hard row
   /// Largest multiplier of each row (Nc) in the QP with every row hard: ρ for a soft row (past it
@@ -294,8 +307,8 @@ struct MpcProblem {
   /// The rows iterations of one step in all, over its rows solves (every row hard, the soft QP, the
   /// least-violation plan): each solve gets what the ones before it left, and a step whose budget
   /// is spent takes the box-only solve (path rows_fallback). So the step's worst case is one
-  /// budget of iterations, not one per solve. 0: 5(Nu·N + Nc) + 20 (SolveRowsQp's default for
-  /// the QP in U). The generator emits [solver].max_row_iterations (derived: Nu·N + Nc).
+  /// budget of iterations, not one per solve. 0: 5(Nu·Nb + Nc) + 20 (SolveRowsQp's default for
+  /// the QP in U). The generator emits [solver].max_row_iterations (derived: Nu·Nb + Nc).
   int max_row_iterations = 0;
 };
 
@@ -404,6 +417,15 @@ void SafeThrust(const Problem& p, typename Problem::Workspace& w, typename Probl
   ForgetHotStart(w.solver);
 }
 
+/// The first prediction step of block b (b without move blocking; block_start sanitised: an
+/// entry outside [b, N − Nb + b] is taken as b, so a corrupted table cannot index past the horizon).
+template <typename Problem>
+int BlockStart(const Problem& p, int b) noexcept {
+  if (p.block_start == nullptr) return b;
+  const int start = p.block_start[b];
+  return start >= b && start <= Problem::kHorizon - Problem::kNumBlocks + b ? start : b;
+}
+
 template <typename Scalar>
 Scalar SqrtOf(Scalar value) noexcept {
   using std::sqrt;
@@ -456,15 +478,15 @@ namespace detail {
 
 /// MpcStep(), with the offset-free disturbance estimate from outside when `disturbance` is
 /// given (then x_measured is the estimate and the built-in observer does not run).
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
-[[nodiscard]] StepInfo MpcStepImpl(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_measured,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
-                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
-                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
-                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust,
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int Nb>
+[[nodiscard]] StepInfo MpcStepImpl(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>& p,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_measured,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_reference,
+                                   const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::PreviewMatrix& preview,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::Workspace& w,
+                                   typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::InputVector& thrust,
                                    const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>* disturbance) noexcept {
-  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>;
+  using Problem = MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>;
   constexpr int Nz = Problem::kNumDecisionVariables;
   constexpr int Nq = Problem::kNumParameters;
   constexpr int kRowMajor = Eigen::RowMajor;
@@ -523,10 +545,12 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
   w.lower = DecisionMap(p.deviation_lower);
   w.upper = DecisionMap(p.deviation_upper);
   if (p.rate_limit != nullptr || w.has_input_bounds) {
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < Nb; ++j) {
+      // A block is boxed by the reachable set at its first step (it holds the input from there on).
+      const int stage = detail::BlockStart(p, j);
       for (int i = 0; i < Nu; ++i) {
         Scalar low, high;
-        detail::StageBounds(p, w, i, j, low, high);
+        detail::StageBounds(p, w, i, stage, low, high);
         w.lower(j * Nu + i) = low - p.trim_input[i];
         w.upper(j * Nu + i) = high - p.trim_input[i];
       }
@@ -630,8 +654,18 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
   settings.hot_start = true;  // H is the same every sample: the last box solve's working set carries over
   WarmStart<Scalar, Nz> warm;
   if (w.has_solution) {
-    w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
-    w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
+    if constexpr (Nb == N) {
+      w.warm_start.template head<Nz - Nu>() = w.solution.template tail<Nz - Nu>();
+      w.warm_start.template tail<Nu>() = w.solution.template tail<Nu>();
+    } else {
+      // One step later, block b starts where the last plan was at step block_start[b] + 1: in
+      // block b itself when it is longer than one step, else in block b + 1 (the last block
+      // repeats).
+      for (int b = 0; b < Nb; ++b) {
+        const int source = b + 1 < Nb && detail::BlockStart(p, b) + 1 >= detail::BlockStart(p, b + 1) ? b + 1 : b;
+        w.warm_start.template segment<Nu>(b * Nu) = w.solution.template segment<Nu>(source * Nu);
+      }
+    }
     if (detail::WithinLimit<Scalar, Nz>(w.warm_start.data(), settings.input_limit)) warm = WarmStart<Scalar, Nz>(w.warm_start);
   }
   // The two ways to solve, and what each adds to the solver's bound (rounded outwards):
@@ -867,13 +901,13 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
 }  // namespace detail
 
 /// One controller sample (see the file comment for the contract).
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
-[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_measured,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
-                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
-                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust) noexcept {
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int Nb>
+[[nodiscard]] StepInfo MpcStep(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>& p,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_measured,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_reference,
+                               const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::PreviewMatrix& preview,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::Workspace& w,
+                               typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::InputVector& thrust) noexcept {
   return detail::MpcStepImpl(p, x_measured, x_reference, preview, w, thrust,
                              static_cast<const Eigen::Matrix<Scalar, Nd == 0 ? 1 : Nd, 1>*>(nullptr));
 }
@@ -882,14 +916,14 @@ template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns
 /// disturbance states (the augmented estimator of estimated_step.hpp): the built-in observer
 /// does not run; x_estimate and the disturbance estimate are checked like x_measured
 /// (kInvalidInput beyond kSignalLimit or non-finite). Otherwise the contract of MpcStep().
-template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns>
-[[nodiscard]] StepInfo MpcStepWithEstimate(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>& p,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_estimate,
+template <typename Scalar, int Nx, int Nu, int Np, int N, int Nd, int Nc, int Ns, int Nb>
+[[nodiscard]] StepInfo MpcStepWithEstimate(const MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>& p,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_estimate,
                                            const Eigen::Matrix<Scalar, Nd, 1>& disturbance_estimate,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::StateVector& x_reference,
-                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::PreviewMatrix& preview,
-                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::Workspace& w,
-                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns>::InputVector& thrust) noexcept {
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::StateVector& x_reference,
+                                           const typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::PreviewMatrix& preview,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::Workspace& w,
+                                           typename MpcProblem<Scalar, Nx, Nu, Np, N, Nd, Nc, Ns, Nb>::InputVector& thrust) noexcept {
   static_assert(Nd > 0, "MpcStepWithEstimate: for offset-free controllers (Nd > 0); use MpcStep");
   return detail::MpcStepImpl(p, x_estimate, x_reference, preview, w, thrust, &disturbance_estimate);
 }
