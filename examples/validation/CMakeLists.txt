@@ -21,4 +21,5 @@ holdfast_add_validation_tool(holdfast-validate CONTROLLERS koch2017 koch2017_off
                              koch2017_offset_free_lagged koch2017_float koch2017_estimator
                              koch2017_offset_free_estimator koch2017_estimator_delayed bluerov2_heavy bluerov2_heavy_offset_free
                              bluerov2_heavy_estimator koch2017_pitch_envelope koch2017_depth_ceiling
-                             bluerov2_heavy_arm_envelope koch2017_pitch_envelope_float)
+                             bluerov2_heavy_arm_envelope koch2017_pitch_envelope_float
+                             bluerov2_heavy_long)

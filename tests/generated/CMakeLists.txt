@@ -1,8 +1,8 @@
 holdfast_add_test(holdfast_generated_tests
-  SOURCES koch2017_test.cpp offset_free_test.cpp step_contract_test.cpp
+  SOURCES koch2017_test.cpp move_blocking_test.cpp offset_free_test.cpp step_contract_test.cpp
   LIBS holdfast::koch2017 holdfast::koch2017_float holdfast::koch2017_offset_free holdfast::koch2017_lagged
        holdfast::koch2017_offset_free_lagged holdfast::bluerov2_heavy holdfast::bluerov2_heavy_offset_free
-       holdfast::generator)
+       holdfast::bluerov2_heavy_long holdfast::generator)
 
 # Stale generated code fails CI: regenerate every spec into the build tree and compare bytes.
 add_test(NAME generated_up_to_date
@@ -49,6 +49,17 @@ if(HOLDFAST_COMPILE_CHECKS)
       add_dependencies(holdfast_generated_tests holdfast_avx512_consumer_check)
     endif()
   endif()
+
+  # The same for a consumer compiling with Clang (whichever clang++ is installed; skipped, not
+  # passed, without one): a constrained double, a float estimator and a move-blocked controller
+  # (each instantiates the whole box solver).
+  find_program(HOLDFAST_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
+  add_test(NAME generated_clang_consumer_check
+    COMMAND ${CMAKE_COMMAND} "-DCLANG=${HOLDFAST_CLANGXX}" -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
+            -DRUNTIME_INCLUDE=${PROJECT_SOURCE_DIR}/runtime/include -DEIGEN_INCLUDE=${holdfast_eigen_include}
+            "-DCONTROLLERS=bluerov2_heavy_arm_envelope,koch2017_estimator_float,bluerov2_heavy_long"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_clang_consumer.cmake)
+  set_tests_properties(generated_clang_consumer_check PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no clang")
 endif()
 
 # holdfast_add_generated_test(<executable> <folder> <source> <macro> [RELEASE_RUN]): every <folder>/*.toml

@@ -1,12 +1,15 @@
 // Every spec the generator accepts gives code that compiles and converges: the size grid of
-// tests/generated/grid/*.toml (N 5 … 30, 6 and 8 inputs, 0, 1, 2 and 6 previewed channels,
+// tests/generated/grid/*.toml (N 5 … 60, move blocking, 6 and 8 inputs, 0, 1, 2 and 6 previewed channels,
 // double and float, no [solver] caps: derived from the problem), generated at build time by
 // holdfast_add_controller, stepped cold on random states as the issue that asked for it did:
 // 1 500 near station (σ = 0.05 in model units on all 12 states) and 500 far (σ = 0.5), with a
 // random preview (σ = 5 N or N m). Near station no step may end at a cap (or be rejected); far
-// from it every thrust is finite and within the bounds, and no step ends at a cap either.
+// from it every thrust is finite and within the bounds, and no step ends at a cap either. With a
+// rate limit (grid_koch_n60_blocked, also move-blocked) every block's box is the set reachable at
+// its first step.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -20,6 +23,7 @@ using holdfast::runtime::SolveStatus;
 
 struct Counts {
   int near_capped = 0, near_invalid = 0, far_capped = 0, far_invalid = 0, outside = 0;
+  int box_mismatch = 0;  ///< rate-limited: QP bounds that are not the reachable set at the block's first step
 };
 
 template <typename D>
@@ -51,6 +55,24 @@ Counts StepRandomStates() {
     for (int i = 0; i < D::kNumInputs; ++i) {
       if (!(thrust(i) >= p.input_lower[i] && thrust(i) <= p.input_upper[i])) ++c.outside;
     }
+    if constexpr (D::kRateLimited) {
+      // After Reset() F[k−1] is the trim: block b (of one step without blocking) is boxed by
+      // trim ± (s_b + 1)Δ within the absolute bounds, s_b its first prediction step.
+      if (info.path != holdfast::runtime::StepPath::kUnconstrained) {
+        using Problem = typename D::Problem;
+        for (int b = 0; b < Problem::kNumBlocks; ++b) {
+          const int first_step = p.block_start != nullptr ? p.block_start[b] : b;
+          for (int i = 0; i < D::kNumInputs; ++i) {
+            const double trim = p.trim_input[i], reach = (first_step + 1) * static_cast<double>(p.rate_limit[i]);
+            const double low = std::max<double>(p.input_lower[i], trim - reach) - trim;
+            const double high = std::min<double>(p.input_upper[i], trim + reach) - trim;
+            const int entry = b * D::kNumInputs + i;
+            c.box_mismatch += std::abs(workspace->lower(entry) - low) > 1e-12 * (1 + std::abs(low)) ||
+                              std::abs(workspace->upper(entry) - high) > 1e-12 * (1 + std::abs(high));
+          }
+        }
+      }
+    }
   }
   return c;
 }
@@ -66,6 +88,7 @@ void Check() {
   CHECK_MESSAGE(c.far_invalid == 0, D::kName);
   CHECK_MESSAGE(c.far_capped == 0, D::kName);  // derived caps: none does (fixed 80 / 300: 37 … 415 of 500)
   CHECK_MESSAGE(c.outside == 0, D::kName);
+  CHECK_MESSAGE(c.box_mismatch == 0, D::kName);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ inline LongVector ReferenceBoxQp(const Eigen::MatrixXd& hessian, const LongVecto
       if (side[static_cast<size_t>(i)] == 0) free.push_back(i);
     }
     const int m = static_cast<int>(free.size());
-    const LongVector g = h * x + linear;
+    LongVector g = h * x + linear;
     // Newton step on the free variables: H_FF p_F = −g_F.
     LongVector p = LongVector::Zero(n);
     if (m > 0) {
@@ -71,7 +71,10 @@ inline LongVector ReferenceBoxQp(const Eigen::MatrixXd& hessian, const LongVecto
         x(blocking) = p(blocking) < 0 ? lb(blocking) : ub(blocking);
       }
       x = x.cwiseMax(lb).cwiseMin(ub);
-      continue;
+      if (blocking >= 0) continue;
+      // A full Newton step: x minimises the QP on this face up to rounding (cond(H)·ε_long·|x|,
+      // above the test's 1e-14 for cond(H) > 1e5: another step would not get below it).
+      g = h * x + linear;
     }
     // Stationary on the face: drop the most wrong-signed multiplier (g ≥ 0 at lb, ≤ 0 at ub).
     int worst = -1;
