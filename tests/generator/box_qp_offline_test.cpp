@@ -14,22 +14,14 @@
 
 #include "holdfast/gen/box_qp_offline.hpp"
 #include "holdfast/runtime/box_qp.hpp"
+#include "support/random_spd.hpp"
 #include "support/reference_box_qp.hpp"
 
 namespace holdfast::gen {
 namespace {
 
 /// A random symmetric positive definite n×n matrix with eigenvalues from 1 to `condition`.
-Eigen::MatrixXd RandomSpd(std::mt19937& rng, int n, double condition) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd q(n, n);
-  for (int i = 0; i < n * n; ++i) q.data()[i] = normal(rng);
-  const Eigen::MatrixXd orthogonal = q.householderQr().householderQ();
-  Eigen::VectorXd eigenvalues(n);
-  for (int i = 0; i < n; ++i) eigenvalues(i) = std::pow(condition, static_cast<double>(i) / (n - 1));
-  const Eigen::MatrixXd h = orthogonal * eigenvalues.asDiagonal() * orthogonal.transpose();
-  return 0.5 * (h + h.transpose());
-}
+using testing::RandomSpd;
 
 /// The message of the exception `f` throws ("" if none).
 template <typename F>

@@ -18,6 +18,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "../../bench/qp_instances.hpp"
+#include "../support/random_spd.hpp"
 #include "../support/reference_rows_qp.hpp"
 #include "../support/rows_qp_file.hpp"
 #include "holdfast/runtime/rows_qp.hpp"
@@ -91,16 +92,7 @@ RowsQpInfo Solve(const RowsInstance& p, Eigen::VectorXd& u, const RowsQpSettings
                                      q.row_upper.data(), settings, *w, u.data());
 }
 
-Eigen::MatrixXd RandomSpd(std::mt19937& rng, int n, double condition) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd q(n, n);
-  for (int i = 0; i < n * n; ++i) q.data()[i] = normal(rng);
-  const Eigen::MatrixXd orthogonal = q.householderQr().householderQ();
-  Eigen::VectorXd eigenvalues(n);
-  for (int i = 0; i < n; ++i) eigenvalues(i) = std::pow(condition, n > 1 ? static_cast<double>(i) / (n - 1) : 0.0);
-  Eigen::MatrixXd h = orthogonal * eigenvalues.asDiagonal() * orthogonal.transpose();
-  return 0.5 * (h + h.transpose());
-}
+using testing::RandomSpd;
 
 /// A random instance: box [-1, 1]^Nz, Nc random rows whose bounds contain a point of the box's
 /// interior (so the instance is feasible), some one-sided, and a linear term large enough that
