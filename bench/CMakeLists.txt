@@ -37,17 +37,19 @@ target_include_directories(holdfast-bench-sequence PRIVATE ${PROJECT_SOURCE_DIR}
 target_compile_options(holdfast-bench-sequence PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 
 # Cost against the horizon (docs/solver.md §4b): koch2017 and BlueROV2 at N = 10 (checked in) and
-# N = 20, 40 (bench/horizon/*.toml, generated into the build tree).
+# N = 20, 40 and 80 in 10 move blocks (bench/horizon/*.toml, generated into the build tree; the
+# BlueROV2's N = 80 one is checked in: specs/bluerov2_heavy_long.toml).
 # Every controller's step is compiled with -O3 -march=native, as the mat-vec unit it is measured in:
 # the N = 10 sources into the benchmark itself, the build-tree ones through their own libraries.
-foreach(name koch2017_n20 koch2017_n40 bluerov2_heavy_n20)
+foreach(name koch2017_n20 koch2017_n40 koch2017_n80_blocked bluerov2_heavy_n20)
   holdfast_add_controller(${name} SPEC ${CMAKE_CURRENT_SOURCE_DIR}/horizon/${name}.toml)
   target_compile_options(holdfast_generated_${name} PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 endforeach()
 add_executable(holdfast-bench-horizon bench_horizon.cpp ${PROJECT_SOURCE_DIR}/generated/koch2017/koch2017.cpp
-  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy/bluerov2_heavy.cpp)
+  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy/bluerov2_heavy.cpp
+  ${PROJECT_SOURCE_DIR}/generated/bluerov2_heavy_long/bluerov2_heavy_long.cpp)
 target_link_libraries(holdfast-bench-horizon PRIVATE holdfast::runtime holdfast::koch2017_n20 holdfast::koch2017_n40
-  holdfast::bluerov2_heavy_n20 holdfast::warnings)
+  holdfast::koch2017_n80_blocked holdfast::bluerov2_heavy_n20 holdfast::warnings)
 target_include_directories(holdfast-bench-horizon PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_compile_options(holdfast-bench-horizon PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-march=native>")
 
