@@ -13,9 +13,12 @@
 /// lvalue or as a temporary Map; vectors likewise.
 
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 #include <Eigen/Core>
+
+#include "holdfast/runtime/detail/column_kernels.hpp"
 
 namespace holdfast::runtime {
 
@@ -129,15 +132,16 @@ void CholeskyDeleteInPlace(Matrix&& r, int size, int k, OnRotation&& on_rotation
   }
 }
 
-/// B ← B G_pᵀ on columns p, p+1 over the first `rows` rows (see CholeskyDeleteInPlace).
+/// B ← B G_pᵀ on columns p, p+1 over the first `rows` rows (see CholeskyDeleteInPlace): the
+/// box solver's detail::RotateColumnPair on B's storage.
 template <typename Matrix, typename Scalar>
 void RotateColumns(Matrix&& b, int rows, int p, Scalar c, Scalar s) noexcept {
-  for (int i = 0; i < rows; ++i) {
-    const Scalar x = b(i, p);
-    const Scalar y = b(i, p + 1);
-    b(i, p) = c * x + s * y;
-    b(i, p + 1) = c * y - s * x;
-  }
+  using Plain = std::decay_t<Matrix>;
+  // Contiguous columns: column-major with unit inner stride, or a single row (Eigen stores a
+  // 1×n matrix row-major: its "columns" are then single entries colStride() apart).
+  static_assert((!Plain::IsRowMajor && Plain::InnerStrideAtCompileTime == 1) || Plain::RowsAtCompileTime == 1,
+                "RotateColumns: for column-major matrices with contiguous columns");
+  detail::RotateColumnPair(&b.coeffRef(0, p), static_cast<std::ptrdiff_t>(b.colStride()), rows, c, s);
 }
 
 }  // namespace holdfast::runtime
