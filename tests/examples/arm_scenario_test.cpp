@@ -68,6 +68,33 @@ TEST_CASE("Arm scenario: full preview beats PILIM, which beats no preview, and o
   CHECK(full.rows.back().thrust.size() == 8);
 }
 
+TEST_CASE("Arm scenario: the 4 s move-blocked horizon (bluerov2_heavy_long) holds station as the 0.5 s controller does") {
+  // N = 80 in 10 blocks against N = 10 (issue 18: within 5 % of its peaks or better). With half
+  // and no preview the peaks are set by the unpreviewed wrench and the plan: each of the six
+  // within 5 % or better. With the exact preview both stay within thousandths of a degree and
+  // hundredths of a millimetre (the plant's nonlinearity; the roll peak 0.0018 against 0.0009
+  // degrees), asserted against the arm's tolerance instead.
+  const Scenario scenario = LoadScenario("arm_bluerov2");
+  for (const double certainty : {0.5, 0.0}) {
+    CAPTURE(certainty);
+    const RunResult shortest = RunLabel(scenario, "mpc", certainty);
+    const RunResult blocked = RunLabel(scenario, "bluerov2_heavy_long", certainty);
+    CHECK(blocked.metrics.peak_abs_x_m <= 1.05 * shortest.metrics.peak_abs_x_m);
+    CHECK(blocked.metrics.peak_abs_y_m <= 1.05 * shortest.metrics.peak_abs_y_m);
+    CHECK(blocked.metrics.peak_abs_z_m <= 1.05 * shortest.metrics.peak_abs_z_m);
+    CHECK(blocked.metrics.peak_abs_phi_deg <= 1.05 * shortest.metrics.peak_abs_phi_deg);
+    CHECK(blocked.metrics.peak_abs_theta_deg <= 1.05 * shortest.metrics.peak_abs_theta_deg);
+    CHECK(blocked.metrics.peak_abs_psi_deg <= 1.05 * shortest.metrics.peak_abs_psi_deg);
+    CHECK(blocked.metrics.invalid_samples == 0);
+    CHECK(blocked.metrics.capped_samples == 0);
+  }
+  const RunResult full = RunLabel(scenario, "bluerov2_heavy_long", 1.0);
+  CHECK(full.metrics.peak_abs_theta_deg < 0.02);
+  CHECK(full.metrics.peak_abs_phi_deg < 0.02);
+  CHECK(full.metrics.peak_abs_x_m < 1e-4);
+  CHECK(full.metrics.peak_abs_z_m < 1e-4);
+}
+
 TEST_CASE("Arm scenario: open loop, trimmed for the stowed arm, tilts the vehicle by tens of degrees") {
   // The reach adds ~1.3 N m of nose-down moment against 1.3 N m/rad of hydrostatic stiffness.
   const RunResult open = Run("open_loop", 0.0);
