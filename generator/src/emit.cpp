@@ -167,14 +167,14 @@ class Emitter {
         "/// @file\n"
         "/// MPC controller \"{}\" for model {} ({}).\n"
         "///\n"
-        "///   min ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub,   U = [δu_0; …; δu_{{N−1}}] (thrust deviation from trim)\n"
+        "///   min ½ UᵀHU + fᵀU  s.t.  lb ≤ U ≤ ub,   U = {} (thrust deviation from trim)\n"
         "///   f = Fx (x − x_p) + Fr (x_ref − x_p) + Fw vec(preview) + f0\n"
         "///\n"
         "/// Horizon N = {}, sample time Ts = {} s, {} decision variables{}, terminal weight {}.\n"
         "/// Step() runs one controller sample; see holdfast/runtime/mpc_step.hpp for its contract\n"
         "/// (always within the input bounds, never NaN, no heap, no exceptions).\n",
-        g_.spec.name, g_.model.name, g_.model.summary, qp.horizon, FormatDouble(g_.spec.sample_time),
-        qp.num_decision_variables(),
+        g_.spec.name, g_.model.name, g_.model.summary, qp.blocked() ? "[v_0; …; v_{B−1}], one input per move block" : "[δu_0; …; δu_{N−1}]",
+        qp.horizon, FormatDouble(g_.spec.sample_time), qp.num_decision_variables(),
         qp.blocked() ? fmt::format(" (move blocking: the input held over {} blocks of [{}] steps, δu_j = v_b for the steps j of "
                                    "block b, U = [v_0; …; v_{}])",
                                    qp.num_blocks, fmt::join(g_.spec.block_lengths, ", "), qp.num_blocks - 1)
@@ -450,7 +450,8 @@ class Emitter {
     Array(out, "kDeviationUpper", ub.transpose(), "ub = tile(upper − F_trim) over the horizon [input units].");
     if (qp.blocked()) {
       out += fmt::format("/// First prediction step of each move block (the input is held until the next one starts).\n"
-                         "constexpr int kBlockStart[] = {{{}}};\n\n",
+                         "constexpr int kBlockStart[] = {{{}}};\n"
+                         "static_assert(std::size(kBlockStart) == kNumBlocks, \"one first step per block\");\n\n",
                          fmt::join(qp.block_start, ", "));
     }
     Array(out, "kHessian", qp.hessian, "Condensed Hessian H = Γᵀ Q̄ Γ + R̄ (eqs. 3.8/3.11), symmetric positive definite.");

@@ -135,9 +135,11 @@ GeneratedController Generate(const ControllerSpec& spec) {
           "{}: [controller].scalar = \"float\": cond(H) = {:.3g} makes float rounding alone worth about {:.3g} input units in "
           "the certified bound of a first move of the inputs' half-range (u cond(H) |range/2|, u = 2^-24), above the tolerance "
           "{:.3g}: steps would end at the iteration caps or as solved-inaccurate. Fix: use scalar = \"double\", a shorter horizon "
-          "(steps = {}), a larger input weight R or fewer inputs to lower cond(H) below {:.3g}; or a tolerance >= {:.3g}; or set "
+          "({}), a larger input weight R or fewer inputs to lower cond(H) below {:.3g}; or a tolerance >= {:.3g}; or set "
           "[solver].accept_float_rounding = true to generate it anyway (docs/spec.md)",
-          spec.source_path, condition, g.float_rounding_floor, spec.tolerance, std::max(1, spec.horizon / 2),
+          spec.source_path, condition, g.float_rounding_floor, spec.tolerance,
+          spec.block_lengths.empty() ? fmt::format("steps = {}", std::max(1, spec.horizon / 2))
+                                     : std::string("fewer steps, or shorter blocks: long ones raise cond(H)"),
           condition * spec.tolerance / g.float_rounding_floor, g.float_rounding_floor));
     }
   }

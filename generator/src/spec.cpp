@@ -431,8 +431,9 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
     long sum = 0;
     for (size_t k = 0; k < a->size(); ++k) {
       const toml::node& entry = *a->get(k);
-      if (!entry.is_integer() || *entry.value<int64_t>() <= 0) {
-        Fail(path, fmt::format("[horizon].blocks[{}]", k), fmt::format("expected a positive integer, got {}", Describe(entry)), fix);
+      if (!entry.is_integer() || *entry.value<int64_t>() <= 0 || *entry.value<int64_t>() > steps) {
+        Fail(path, fmt::format("[horizon].blocks[{}]", k),
+             fmt::format("expected a positive integer of at most steps = {}, got {}", steps, Describe(entry)), fix);
       }
       sum += static_cast<long>(*entry.value<int64_t>());
       spec.block_lengths.push_back(static_cast<int>(*entry.value<int64_t>()));
@@ -615,6 +616,18 @@ ControllerSpec ParseSpecText(const std::string& text, const std::string& path) {
       r.RejectUnknownKeys(t, table_name, {"name", "signal", "combination", "lower", "upper", "steps", "soft", "weight",
                                           "quadratic_weight", "design_violation"});
       spec.constraints.push_back(r.Constraint(t, table_name, model, spec.horizon));
+    }
+    // The soft QP is in [U; one slack per constraint and step]: its Hessian and inverse are dense
+    // too, so the size limit holds for it.
+    long slacks = 0;
+    for (const ConstraintSpec& c : spec.constraints) slacks += c.last_step - c.first_step + 1;
+    if (decision_stages * nu + slacks > kMaxDecisionVariables) {
+      Fail(path, "[[constraints]]",
+           fmt::format("{} decision variables and {} slacks (one per constraint and prediction step) give a QP of {} variables, "
+                       "more than the limit of {}", decision_stages * nu, slacks, decision_stages * nu + slacks,
+                       kMaxDecisionVariables),
+           fmt::format("constrain fewer prediction steps (each constraint's steps = [first, last]) or fewer blocks: at most {} "
+                       "slacks here", std::max(0L, kMaxDecisionVariables - decision_stages * nu)));
     }
   }
 

@@ -221,9 +221,12 @@ TEST_CASE("Spec error: move blocks that do not sum to the horizon, are not posit
   CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [2, 3, 4]")),
                {"[horizon].blocks", "sum to 9, not to steps = 10", "positive integers summing to steps = 10"});
   CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [5, 0, 5]")),
-               {"[horizon].blocks[1]", "expected a positive integer, got 0"});
+               {"[horizon].blocks[1]", "expected a positive integer of at most steps = 10, got 0"});
   CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [5, 2.5, 2.5]")),
-               {"[horizon].blocks[1]", "expected a positive integer, got 2.5"});
+               {"[horizon].blocks[1]", "got 2.5"});
+  // An entry beyond steps (which could overflow the sum) is refused by itself.
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = [9223372036854775807, 9223372036854775807, 12]")),
+               {"[horizon].blocks[0]", "of at most steps = 10"});
   CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = 5")),
                {"[horizon].blocks", "expected an array of integers, got 5"});
   CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 10\nblocks = []")),
@@ -236,7 +239,17 @@ TEST_CASE("Spec error: move blocks that do not sum to the horizon, are not posit
   std::string blocks40 = "[2";
   for (int b = 1; b < 40; ++b) blocks40 += ", 2";
   CHECK(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 80\nblocks = " + blocks40 + "]")).empty());
-  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 1001")), {"[horizon].steps", "above the limit of 1000"});
+  CheckMessage(GenerateError(Replace(kValidSpec, "steps = 10", "steps = 401")), {"[horizon].steps", "above the limit of 400"});
+}
+
+TEST_CASE("Spec error: constraints whose slacks take the soft QP past the size limit are rejected") {
+  // 40 blocks of 2 steps: 240 variables; one soft row over steps 1…80 adds 80 slacks.
+  std::string blocks40 = "[2";
+  for (int b = 1; b < 40; ++b) blocks40 += ", 2";
+  const std::string spec = Replace(kValidSpec, "steps = 10", "steps = 80\nblocks = " + blocks40 + "]") +
+                           "[[constraints]]\nname = \"pitch\"\nsignal = \"theta\"\nupper = 0.1\nsoft = true\n";
+  CheckMessage(GenerateError(spec), {"[[constraints]]", "240 decision variables and 80 slacks", "QP of 320 variables",
+                                     "at most 0 slacks here"});
 }
 
 TEST_CASE("Spec error: [solver] iteration caps outside [0, 100000] are rejected") {
