@@ -51,13 +51,14 @@ CondensedQp Condense(const DiscreteModel& model, const std::vector<int>& preview
   qp.num_states = nx;
   qp.num_inputs = nu;
   qp.num_previewed = np;
-  qp.num_blocks = block_lengths.empty() ? N : static_cast<int>(block_lengths.size());
+  // Without blocking every step is a block of one.
+  const std::vector<int> lengths = block_lengths.empty() ? std::vector<int>(static_cast<size_t>(N), 1) : block_lengths;
+  qp.num_blocks = static_cast<int>(lengths.size());
   // block_of[j]: the block of step j.
   std::vector<int> block_of(static_cast<size_t>(N));
   for (int b = 0, j = 0; b < qp.num_blocks; ++b) {
     qp.block_start.push_back(j);
-    const int length = block_lengths.empty() ? 1 : block_lengths[static_cast<size_t>(b)];
-    for (int k = 0; k < length; ++k) block_of[static_cast<size_t>(j++)] = b;
+    for (int k = 0; k < lengths[static_cast<size_t>(b)]; ++k) block_of[static_cast<size_t>(j++)] = b;
   }
   const int B = qp.num_blocks;
   qp.terminal_weight = terminal_weight;
@@ -75,7 +76,8 @@ CondensedQp Condense(const DiscreteModel& model, const std::vector<int>& preview
     Eigen::VectorXd drift = Eigen::VectorXd::Zero(nx);
     for (int i = 0; i < j; ++i) {
       const Eigen::MatrixXd& Ak = powers[static_cast<size_t>(j - 1 - i)];
-      // Γ E: the steps of a block add up in its column (one term each without blocking).
+      // Γ E: the steps of a block add up in its column. Without blocking the term is assigned, not
+      // added to 0 (which would turn a −0 entry into +0 and change the emitted text).
       const int b = block_of[static_cast<size_t>(i)];
       if (block_lengths.empty()) {
         qp.prediction_input.block(row, i * nu, nx, nu) = Ak * model.input;
@@ -91,10 +93,7 @@ CondensedQp Condense(const DiscreteModel& model, const std::vector<int>& preview
   Eigen::MatrixXd Qbar = Eigen::MatrixXd::Zero(N * nx, N * nx);
   Eigen::MatrixXd Rbar = Eigen::MatrixXd::Zero(B * nu, B * nu);  // Eᵀ R̄ E = blkdiag(L_b R)
   for (int j = 0; j < N; ++j) Qbar.block(j * nx, j * nx, nx, nx) = (j == N - 1) ? terminal_weight : state_weight;
-  for (int b = 0; b < B; ++b) {
-    const int length = block_lengths.empty() ? 1 : block_lengths[static_cast<size_t>(b)];
-    Rbar.block(b * nu, b * nu, nu, nu) = length == 1 ? input_weight : Eigen::MatrixXd(double(length) * input_weight);
-  }
+  for (int b = 0; b < B; ++b) Rbar.block(b * nu, b * nu, nu, nu) = double(lengths[static_cast<size_t>(b)]) * input_weight;
   const Eigen::MatrixXd GtQ = qp.prediction_input.transpose() * Qbar;
   qp.hessian = GtQ * qp.prediction_input + Rbar;
   qp.hessian = 0.5 * (qp.hessian + qp.hessian.transpose()).eval();

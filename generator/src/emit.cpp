@@ -222,15 +222,16 @@ class Emitter {
       for (size_t i = 0; i < rows.row_names.size(); ++i) out += fmt::format("\"{}\"{}", rows.row_names[i], i + 1 < rows.row_names.size() ? ", " : "");
       out += "};\n";
       for (const std::string& line : rows.report) out += "// " + line + "\n";
-      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, kNumRows, kNumSlacks{}>;\n",
-                         g_.offset_free ? "kNumEstimated" : "0", qp.blocked() ? ", kNumBlocks" : "");
-    } else if (qp.blocked()) {
-      out += fmt::format("using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, {}, 0, 0, kNumBlocks>;\n",
-                         g_.offset_free ? "kNumEstimated" : "0");
-    } else if (g_.offset_free) {
-      out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon, kNumEstimated>;\n";
-    } else {
-      out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon>;\n";
+    }
+    {
+      // MpcProblem's trailing parameters Nd, Nc, Ns, Nb, written up to the last one not at its default.
+      std::vector<std::string> trailing{g_.offset_free ? "kNumEstimated" : "0", g_.constraints ? "kNumRows" : "0",
+                                        g_.constraints ? "kNumSlacks" : "0", qp.blocked() ? "kNumBlocks" : ""};
+      const auto is_default = [](const std::string& a) { return a == "0" || a.empty(); };
+      while (!trailing.empty() && is_default(trailing.back())) trailing.pop_back();
+      std::string args;
+      for (const std::string& a : trailing) args += ", " + a;
+      out += "using Problem = runtime::MpcProblem<Scalar, kNumStates, kNumInputs, kNumPreviewed, kHorizon" + args + ">;\n";
     }
     out += "using StateVector = Problem::StateVector;      ///< measured state or reference, model units\n";
     out += "using InputVector = Problem::InputVector;      ///< absolute thrust [input units]\n";

@@ -83,11 +83,7 @@ void CheckRowsAgainstSimulation(const GeneratedController& g) {
     Eigen::VectorXd dx0(nx), v(nz), u(nu * N), w(np * N), d(nd);
     for (int i = 0; i < nx; ++i) dx0(i) = 0.3 * normal(rng);
     for (int i = 0; i < nz; ++i) v(i) = 10.0 * normal(rng);
-    int block = 0;
-    for (int k = 0; k < N; ++k) {
-      if (block + 1 < g.qp.num_blocks && k == g.qp.block_start[static_cast<size_t>(block + 1)]) ++block;
-      u.segment(k * nu, nu) = v.segment(block * nu, nu);
-    }
+    for (int k = 0; k < N; ++k) u.segment(k * nu, nu) = v.segment(g.qp.BlockOf(k) * nu, nu);
     for (int i = 0; i < np * N; ++i) w(i) = 5.0 * normal(rng);
     for (int i = 0; i < nd; ++i) d(i) = 2.0 * normal(rng);
     Eigen::VectorXd z = Eigen::VectorXd::Zero(nq);
