@@ -1,5 +1,6 @@
 // Reading a campaign file (docs/reliability.md §3): strict TOML, every error names the file, the
 // field, the bad value and the fix.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,14 +21,20 @@ Campaign ParseCampaignText(const std::string& text, const std::string& path, con
   c.digest = gen::Sha256Hex(text).substr(0, 16);
   const toml::table* top = root["campaign"].as_table();
   if (top == nullptr) r.Fail("[campaign]", "missing table", "add a [campaign] table with name, runs, scenarios and controllers");
-  r.RejectUnknown(*top, "[campaign]", {"name", "seed", "runs", "duration", "certainty", "scenarios", "controllers"});
+  r.RejectUnknown(*top, "[campaign]", {"name", "seed", "runs", "duration", "certainty", "estimator_warmup", "scenarios", "controllers"});
   c.name = r.String(*top, "[campaign]", "name", "add name = \"…\" (lower-case letters, digits, _)");
   if (!IsIdentifier(c.name)) r.Fail("[campaign].name", fmt::format("\"{}\" is not a plain name", c.name), "use lower-case letters, digits and _");
-  c.seed = static_cast<std::uint64_t>(r.Integer(*top, "[campaign]", "seed", 1, 0, std::numeric_limits<int64_t>::max(), "use a non-negative integer"));
+  c.seed = r.Seed(*top, "[campaign]", "seed", 1);
   c.runs = static_cast<int>(r.Integer(*top, "[campaign]", "runs", 1, 1, 100000, "use between 1 and 100000 seeded runs per case"));
   c.duration = r.Number(*top, "[campaign]", "duration", 40.0, 10.5, 3600.0,
                         "give the simulated time in seconds, longer than the disturbance ramp (10 s)");
   c.certainty = r.Number(*top, "[campaign]", "certainty", 1.0, 0.0, 1.0, "give the MPC preview certainty c as a fraction in [0, 1]");
+  c.estimator_warmup = r.Number(*top, "[campaign]", "estimator_warmup", 0.0, 0.0, 600.0,
+                                "give the estimator's run-in before the controllers engage in seconds (a multiple of 0.2 s)");
+  if (std::abs(c.estimator_warmup / 0.2 - std::round(c.estimator_warmup / 0.2)) > 1e-9) {
+    r.Fail("[campaign].estimator_warmup", fmt::format("{} s is not a multiple of 0.2 s", c.estimator_warmup),
+           "use a whole number of 0.2 s, e.g. 5.0");
+  }
   const char* scenarios_fix = "give scenario names (files in scenarios/, e.g. \"pitch\") or scenario files";
   if (top->get("scenarios") == nullptr) r.Fail("[campaign].scenarios", "missing field", scenarios_fix);
   c.scenarios = r.Strings(*top->get("scenarios"), "[campaign].scenarios", scenarios_fix);
@@ -41,6 +48,7 @@ Campaign ParseCampaignText(const std::string& text, const std::string& path, con
       r.Fail("[campaign].scenarios", fmt::format("scenario \"{}\": {}", name, e.what()), scenarios_fix);
     }
     c.scenario_data.back().duration = c.duration;  // the campaign's duration for every scenario
+    if (top->get("estimator_warmup") != nullptr) c.scenario_data.back().estimator_warmup = c.estimator_warmup;
   }
   const char* controllers_fix =
       "give the labels or names of controllers every scenario lists (e.g. mpc, mpc_offset_free, pilim), or of controllers "

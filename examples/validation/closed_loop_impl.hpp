@@ -85,6 +85,32 @@ class GeneratedController final : public LoopController<D::kNumInputs> {
 
   bool TakesReadings() const override { return HasEstimator<D>::value; }
 
+  /// The estimator warm-up: at each sample, the readings fused and the filter predicted through
+  /// the thrust held meanwhile (the initial thrust) and the previewed disturbance, as
+  /// StepWithReadings() does with the thrust it returns; no step, nothing recorded.
+  void Observe(long step, Sensor& sensor) override {
+    if constexpr (HasEstimator<D>::value) {
+      if (step % steps_per_sample_ != 0) return;
+      using Scalar = typename D::Scalar;
+      const int count = ReadingsSince(step, sensor);
+      (void)runtime::EstimatorUpdate(D::estimator_model(), readings_.data(), count, *estimator_);
+      const long k = step / steps_per_sample_ - pre_roll_samples_;
+      Eigen::Matrix<Scalar, D::kNumPreviewed == 0 ? 1 : D::kNumPreviewed, 1> w;
+      w.setZero();
+      for (int r = 0; r < D::kNumPreviewed; ++r) {
+        const int channel = D::kPreviewedChannelIndices[r];
+        const double now = scenario_.Disturbance(static_cast<double>(k) * D::kSampleTime)(channel);
+        const double next = scenario_.Disturbance(static_cast<double>(k + 1) * D::kSampleTime)(channel);
+        w(r) = static_cast<Scalar>(certainty_ * (D::kHorizon > 1 ? 0.5 * (now + next) : now));
+      }
+      const typename D::InputVector applied = (held_ - trim_).template cast<Scalar>();
+      (void)runtime::EstimatorPredict(D::estimator_model(), applied, w, *estimator_);
+    } else {
+      (void)step;
+      (void)sensor;
+    }
+  }
+
   Thrust Compute(long step, double, const State& vehicle, const Thrust& delivered, Sensor& sensor) override {
     if (step % steps_per_sample_ != 0) return held_;
     using Scalar = typename D::Scalar;

@@ -207,6 +207,13 @@ void Simulate(const RunSpec& spec, const typename PlantKind::Plant& plant_model,
   };
   Sensor sensor(spec.faults, s.plant_step);
   sensor.KeepReadings(controller.TakesReadings());
+  // The estimator warm-up: the vehicle held at its initial state (the plant does not move), the
+  // sensors reading it, the controller off; plant steps are counted from its start.
+  const long warmup = std::lround(s.estimator_warmup / s.plant_step);
+  for (long i = 0; i < warmup; ++i) {
+    sensor.Measure(i, PlantKind::Vehicle(x));
+    controller.Observe(i, sensor);
+  }
   Thrust at_zero = initial_thrust;  // the command at t = 0 − (the end of the pre-roll)
   for (long i = -pre_roll; i <= steps; ++i) {
     const double t = static_cast<double>(i) * s.plant_step;
@@ -219,8 +226,8 @@ void Simulate(const RunSpec& spec, const typename PlantKind::Plant& plant_model,
       break;
     }
     const Thrust last = history.empty() ? at_zero : history.back();
-    const State measured = sensor.Measure(i + pre_roll, vehicle);
-    const Thrust thrust = controller.Compute(i + pre_roll, t, measured, PlantKind::Delivered(x, last), sensor);
+    const State measured = sensor.Measure(i + pre_roll + warmup, vehicle);
+    const Thrust thrust = controller.Compute(i + pre_roll + warmup, t, measured, PlantKind::Delivered(x, last), sensor);
     tilt(vehicle);
     Thrust applied = thrust;
     if (spec.faults.failed_thruster >= 0) applied(spec.faults.failed_thruster) = 0.0;  // stuck at 0 N
@@ -297,6 +304,12 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
                                             "Fix: round pre_roll",
                                             s.path, s.pre_roll, c.name, c.sample_time));
   }
+  const double warmup_samples = s.estimator_warmup / c.sample_time;
+  if (std::abs(warmup_samples - std::round(warmup_samples)) > 1e-9) {
+    throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: estimator_warmup = {} s is not a whole number of {}'s samples "
+                                            "({} s). Fix: round estimator_warmup",
+                                            s.path, s.estimator_warmup, c.name, c.sample_time));
+  }
   std::unique_ptr<LoopController<Nu>> controller;
   if (spec.controller.name == "open_loop") {
     controller = std::make_unique<HeldThrust<Nu>>(initial);
@@ -315,7 +328,7 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
     }
     controller = std::make_unique<Pilim<Nu>>(T, gains, initial, s.plant_step, s.rate_limit * s.plant_step / 0.2);
   } else {
-    controller = c.make(spec, initial, std::lround(pre_roll_samples));
+    controller = c.make(spec, initial, std::lround(pre_roll_samples) + std::lround(warmup_samples));
   }
   RunResult result;
   result.spec = spec;

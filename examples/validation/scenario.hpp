@@ -121,6 +121,11 @@ struct Scenario {
   double duration = 40.0;      ///< recorded time [s]
   double plant_step = 1e-3;    ///< RK4 step [s]
   double pre_roll = 0.0;       ///< unrecorded run-in before t = 0 [s], a whole number of 0.2 s
+  /// Before the pre-roll: the estimator controllers' filters run on the readings of the vehicle
+  /// held at its initial state, the thrust at the initial thrust, before the controller is
+  /// switched on (a navigation filter converges before station keeping engages) [s], a whole
+  /// number of 0.2 s. The other controllers are off meanwhile.
+  double estimator_warmup = 0.0;
   bool balance_initial_thrust = false;  ///< start with the thrust that balances w(0), not the trim
   State initial_state = State::Zero();
   std::vector<DisturbancePiece> disturbance;

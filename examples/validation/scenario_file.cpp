@@ -263,7 +263,7 @@ FaultSpec ReadFaultKeys(const Reader& r, const toml::table& table, const std::st
 Scenario ParseScenarioText(const std::string& text, const std::string& path) {
   const Reader r(path);
   const toml::table root = r.Parse(text);
-  r.RejectUnknown(root, "", {"name", "description", "duration", "plant_step", "pre_roll", "initial_thrust", "rate_limit", "certainty", "controllers",
+  r.RejectUnknown(root, "", {"name", "description", "duration", "plant_step", "pre_roll", "estimator_warmup", "initial_thrust", "rate_limit", "certainty", "controllers",
                              "labels", "initial", "disturbance", "plant", "pilim", "faults", "settle"});
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   Scenario s;
@@ -280,6 +280,11 @@ Scenario ParseScenarioText(const std::string& text, const std::string& path) {
   s.pre_roll = r.Number(root, "", "pre_roll", 0.0, 0.0, 1e4, "give the unrecorded run-in in seconds (a multiple of 0.2 s)");
   if (std::abs(s.pre_roll / 0.2 - std::round(s.pre_roll / 0.2)) > 1e-9) {
     r.Fail("pre_roll", fmt::format("{} s is not a multiple of 0.2 s", s.pre_roll), "use a whole number of 0.2 s, e.g. 20.0");
+  }
+  s.estimator_warmup = r.Number(root, "", "estimator_warmup", 0.0, 0.0, 1e4,
+                                "give the estimator's run-in before the controller engages in seconds (a multiple of 0.2 s)");
+  if (std::abs(s.estimator_warmup / 0.2 - std::round(s.estimator_warmup / 0.2)) > 1e-9) {
+    r.Fail("estimator_warmup", fmt::format("{} s is not a multiple of 0.2 s", s.estimator_warmup), "use a whole number of 0.2 s, e.g. 5.0");
   }
   const std::string initial_thrust = r.OptionalString(root, "", "initial_thrust", "trim", "use \"trim\" or \"balance\"");
   if (initial_thrust != "trim" && initial_thrust != "balance") {
@@ -376,8 +381,7 @@ Scenario ParseScenarioText(const std::string& text, const std::string& path) {
     const toml::table* faults = node->as_table();
     if (faults == nullptr) r.Fail("[faults]", "expected a table", "write [faults] with the campaign's case keys");
     s.faults = ReadFaultKeys(r, *faults, "[faults]", {"seed"});
-    s.faults.seed = static_cast<std::uint64_t>(
-        r.Integer(*faults, "[faults]", "seed", 1, 0, std::numeric_limits<int64_t>::max(), "use a non-negative integer"));
+    s.faults.seed = r.Seed(*faults, "[faults]", "seed", 1);
   }
   if (const toml::node* node = root.get("settle")) {
     const toml::table* settle = node->as_table();

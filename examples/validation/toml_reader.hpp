@@ -4,6 +4,8 @@
 /// file, the field, the bad value and the fix; unknown keys are errors.
 
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -58,6 +60,28 @@ class Reader {
     if (!node->is_integer()) Fail(field, "expected an integer", fix);
     const long value = static_cast<long>(*node->value<int64_t>());
     if (value < lo || value > hi) Fail(field, fmt::format("{} is outside [{}, {}]", value, lo, hi), fix);
+    return value;
+  }
+
+  /// A 64-bit seed: a non-negative integer, or a string of decimal digits for the seeds TOML's
+  /// signed integers cannot hold (2⁶³ and above; a campaign's runs.csv prints such seeds).
+  std::uint64_t Seed(const toml::table& table, const std::string& where, const char* key, std::uint64_t fallback) const {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return fallback;
+    const std::string field = fmt::format("{}.{}", where, key);
+    const char* fix = "give a non-negative integer, or the seed in quotes (e.g. \"11649611428052835349\", as runs.csv prints it)";
+    if (node->is_integer()) {
+      const int64_t value = *node->value<int64_t>();
+      if (value < 0) Fail(field, fmt::format("{} is negative", value), fix);
+      return static_cast<std::uint64_t>(value);
+    }
+    if (!node->is_string()) Fail(field, "expected an integer or a string of digits", fix);
+    const std::string_view text = *node->value<std::string_view>();
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+      Fail(field, fmt::format("\"{}\" is not a decimal integer in [0, 18446744073709551615]", text), fix);
+    }
     return value;
   }
 

@@ -30,6 +30,10 @@ class LoopController {
   /// sensors), the thrust the thrusters deliver now and the sensors (whose readings a controller
   /// with an estimator takes itself).
   virtual Thrust Compute(long step, double t, const State& measured, const Thrust& delivered, Sensor& sensor) = 0;
+  /// During the estimator warm-up (Scenario::estimator_warmup), once per plant step instead of
+  /// Compute(): the vehicle is held at its initial state and the thrust at the initial thrust; a
+  /// controller with an estimator fuses the readings and predicts, the others do nothing.
+  virtual void Observe(long /*step*/, Sensor& /*sensor*/) {}
   /// Whether Compute() takes the sensors' readings (Sensor::TakeReadings()).
   virtual bool TakesReadings() const { return false; }
   virtual const std::vector<SampleRecord>& samples() const { return no_samples_; }

@@ -3,7 +3,9 @@
 // a known thruster failure, and the capacity argument for single failures.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -247,6 +249,82 @@ TEST_CASE("Capacity: which single failures no controller survives (koch2017: the
     CAPTURE(f.thruster);
     CHECK(f.survivable);
   }
+}
+
+
+TEST_CASE("Estimator warm-up: the filter converges on the held vehicle first, so the controller's first samples act on a converged estimate") {
+  // The campaign's sensor_noise case (position 2 cm, attitude 0.5 deg, velocity 0.02 m/s, rate
+  // 0.002 rad/s, held 0.2 s). Without a warm-up the first estimate is the first reading, whose
+  // attitude error the thesis's high-gain weights turn into a saturated command: every failure of
+  // that case over 100 runs was a peak in the first 0.9 s (docs/reliability.md §3).
+  Scenario pitch = LoadScenario("pitch");
+  pitch.duration = 2.0;
+  RunSpec spec = LabelSpec(pitch, "mpc", 1.0, 1000);
+  spec.controller = {"koch2017_estimator", "koch2017_estimator"};
+  spec.keep_step_inputs = true;
+  for (int i = 0; i < 3; ++i) spec.faults.noise_sigma(6 + i) = 0.02;
+  for (int i = 0; i < 3; ++i) spec.faults.noise_sigma(9 + i) = 0.5 * kDegree;
+  for (int i = 0; i < 3; ++i) spec.faults.noise_sigma(i) = 0.02;
+  for (int i = 0; i < 3; ++i) spec.faults.noise_sigma(3 + i) = 0.002;
+  constexpr int kSeeds = 20;
+  double attitude_sq[2] = {0, 0}, velocity_sq[2] = {0, 0}, peak[2] = {0, 0};
+  for (int warm = 0; warm < 2; ++warm) {
+    RunSpec s = spec;
+    s.scenario.estimator_warmup = warm ? 5.0 : 0.0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      s.faults.noise_seed = static_cast<std::uint64_t>(seed);
+      const RunResult run = RunClosedLoop(s);
+      REQUIRE(!run.samples.empty());
+      REQUIRE(run.samples.front().time == 0.0);  // the warm-up is not recorded
+      // The step's state argument at t = 0 is x_p + x̂[0|0]; the vehicle is at rest at the origin.
+      const std::vector<double>& x = run.samples.front().inputs;
+      for (int i = 9; i < 12; ++i) attitude_sq[warm] += x[static_cast<size_t>(i)] * x[static_cast<size_t>(i)];
+      for (int i = 0; i < 3; ++i) velocity_sq[warm] += x[static_cast<size_t>(i)] * x[static_cast<size_t>(i)];
+      peak[warm] = std::max(peak[warm], run.metrics.peak_abs_theta_deg);
+    }
+  }
+  const double attitude_rms[2] = {std::sqrt(attitude_sq[0] / (3 * kSeeds)), std::sqrt(attitude_sq[1] / (3 * kSeeds))};
+  const double velocity_rms[2] = {std::sqrt(velocity_sq[0] / (3 * kSeeds)), std::sqrt(velocity_sq[1] / (3 * kSeeds))};
+  MESSAGE("estimate error at t = 0, without / with a 5 s warm-up: attitude ", attitude_rms[0], " / ", attitude_rms[1], " rad, velocity ",
+          velocity_rms[0], " / ", velocity_rms[1], " m/s; peak |theta| in 2 s ", peak[0], " / ", peak[1], " deg");
+  // Without the warm-up the error is the first reading's (σ = 0.0087 rad, 0.02 m/s, within the
+  // sampling spread of 60 draws); with it, about the filter's steady-state std (0.0018 rad, the
+  // generator's print for this filter), so at most half the first.
+  CHECK(attitude_rms[0] == doctest::Approx(0.5 * kDegree).epsilon(0.3));
+  CHECK(velocity_rms[0] == doctest::Approx(0.02).epsilon(0.3));
+  CHECK(attitude_rms[1] < 0.5 * attitude_rms[0]);
+  CHECK(velocity_rms[1] < 0.5 * velocity_rms[0]);
+  CHECK(peak[1] < 0.8);
+
+  // Without noise the held vehicle stays at rest and the warm-up changes no run, of any controller
+  // (the estimator controllers' only to rounding: their filter ran meanwhile).
+  for (const std::string& label : {std::string("mpc"), std::string("pilim"), std::string("koch2017_offset_free_estimator")}) {
+    RunSpec quiet = LabelSpec(pitch, label == "koch2017_offset_free_estimator" ? "mpc" : label, 1.0, 1000);
+    if (label == "koch2017_offset_free_estimator") quiet.controller = {label, label};
+    const RunMetrics before = RunClosedLoop(quiet).metrics;
+    quiet.scenario.estimator_warmup = 5.0;
+    const RunMetrics after = RunClosedLoop(quiet).metrics;
+    CHECK_MESSAGE(after.peak_abs_theta_deg == doctest::Approx(before.peak_abs_theta_deg).epsilon(1e-9), label);
+    CHECK_MESSAGE(std::abs(after.peak_abs_x_m - before.peak_abs_x_m) < 1e-9, label);  // within a nanometre (the filter's rounding)
+  }
+}
+
+TEST_CASE("estimator_warmup in a scenario and a campaign file: seconds, a whole number of 0.2 s") {
+  CHECK(ParseScenarioText("name = \"w\"\nestimator_warmup = 5.0\ncontrollers = [\"pilim\"]\n", "w.toml").estimator_warmup == 5.0);
+  try {
+    ParseScenarioText("name = \"w\"\nestimator_warmup = 0.3\ncontrollers = [\"pilim\"]\n", "w.toml");
+    FAIL("0.3 s accepted");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("estimator_warmup") != std::string::npos);
+    CHECK(what.find("multiple of 0.2 s") != std::string::npos);
+  }
+  // A campaign run's seed of 2^63 or more, as runs.csv prints it, in quotes.
+  const Scenario s = ParseScenarioText(std::string(kBase) + "seed = \"11649611428052835349\"\nnoise_period = 0.2\n", "nav.toml");
+  CHECK(s.faults.seed == 11649611428052835349ULL);
+  CHECK(FaultsError("seed = \"1e5\"").find("[faults].seed") != std::string::npos);
+  CHECK(FaultsError("seed = -3").find("negative") != std::string::npos);
+  CHECK(FaultsError("seed = \"18446744073709551616\"").find("not a decimal integer") != std::string::npos);
 }
 
 }  // namespace holdfast::validation
