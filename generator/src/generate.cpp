@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -128,6 +129,16 @@ GeneratedController Generate(const ControllerSpec& spec) {
     g.row_budget_derived = true;
   }
   g.worst_case_matvecs = 2.0 * g.spec.max_newton_iterations + g.spec.max_gradient_iterations + 10.0;
+  {
+    const Eigen::VectorXd row_sums = g.qp.state_map.cwiseAbs().rowwise().sum() + g.qp.reference_map.cwiseAbs().rowwise().sum() +
+                                     (g.qp.preview_map.size() > 0 ? Eigen::VectorXd(g.qp.preview_map.cwiseAbs().rowwise().sum())
+                                                                  : Eigen::VectorXd::Zero(nz));
+    const double limit = static_cast<double>(runtime::BoxQpSettings<double>{}.input_limit);
+    const double constant = g.qp.constant_term.size() > 0 ? g.qp.constant_term.cwiseAbs().maxCoeff() : 0.0;
+    const double largest = row_sums.maxCoeff();
+    g.linear_term_signal_limit = largest > 0.0 ? (limit - constant) / largest : std::numeric_limits<double>::infinity();
+    g.step_signal_limit = runtime::kSignalLimit;
+  }
   if (spec.scalar == ScalarType::kFloat) {
     g.float_rounding_floor = FloatRoundingFloor(condition, g.input_lower, g.input_upper);
     if (g.float_rounding_floor > spec.tolerance && !spec.accept_float_rounding) {

@@ -51,6 +51,12 @@ int Run(int argc, char** argv) {
                  "key out (derived: 2 Nz = {}) or raise it\n",
                  s.max_newton_iterations, nz, 2 * nz);
     }
+    if (controller.linear_term_signal_limit < controller.step_signal_limit) {
+      fmt::print("holdfast-generate: note: state, reference and preview deviations up to {:.3g} keep the linear term within the "
+                 "solver's input limit; a step on larger ones (valid up to {:.0e}) may return invalid_input with the safe thrust "
+                 "(the maps of a long horizon are large)\n",
+                 controller.linear_term_signal_limit, controller.step_signal_limit);
+    }
     // The worst step on a Cortex-M7 at 480 MHz, from the instruction counts of docs/your-vehicle.md
     // (3.3 instructions per multiply-add of a mat-vec at the caps, 0.6-1.0 cycles each, docs/targets.md).
     double instructions = 3.3 * controller.worst_case_matvecs * nz * nz;

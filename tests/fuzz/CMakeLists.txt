@@ -1,6 +1,6 @@
 set(holdfast_fuzz_controllers holdfast::koch2017 holdfast::koch2017_float holdfast::koch2017_lagged
     holdfast::koch2017_offset_free holdfast::koch2017_offset_free_lagged holdfast::bluerov2_heavy
-    holdfast::bluerov2_heavy_offset_free
+    holdfast::bluerov2_heavy_offset_free holdfast::bluerov2_heavy_long
     holdfast::koch2017_pitch_envelope holdfast::koch2017_depth_ceiling holdfast::bluerov2_heavy_arm_envelope
     holdfast::koch2017_pitch_envelope_float)
 holdfast_add_test(holdfast_fuzz_tests RELEASE_RUN

@@ -3,6 +3,7 @@
 // on the problem directly (Descriptor::problem()), so it can also run a copy with starved caps.
 #include "bluerov2_heavy/bluerov2_heavy.hpp"
 #include "bluerov2_heavy_arm_envelope/bluerov2_heavy_arm_envelope.hpp"
+#include "bluerov2_heavy_long/bluerov2_heavy_long.hpp"
 #include "bluerov2_heavy_offset_free/bluerov2_heavy_offset_free.hpp"
 #include "koch2017/koch2017.hpp"
 #include "koch2017_depth_ceiling/koch2017_depth_ceiling.hpp"
@@ -24,6 +25,7 @@ using Koch2017OffsetFree = g::koch2017_offset_free::Descriptor;
 using Koch2017OffsetFreeLagged = g::koch2017_offset_free_lagged::Descriptor;
 using Bluerov2Heavy = g::bluerov2_heavy::Descriptor;
 using Bluerov2HeavyOffsetFree = g::bluerov2_heavy_offset_free::Descriptor;
+using Bluerov2HeavyLong = g::bluerov2_heavy_long::Descriptor;  // 80 steps in 10 move blocks
 // Constrained controllers (kNumRows > 0: rows on predicted states and inputs).
 using Koch2017PitchEnvelope = g::koch2017_pitch_envelope::Descriptor;            // soft rows
 using Koch2017DepthCeiling = g::koch2017_depth_ceiling::Descriptor;              // hard rows

@@ -99,6 +99,7 @@ struct CaseOutcome {
   double inaccurate_row_ratio = 0.0;
   double largest_slack = 0.0;
   double optimality = 0.0;  ///< StepInfo::optimality
+  bool solver_rejected = false;  ///< kInvalidInput on signals within kSignalLimit: f beyond the solver's input limit
   /// A hard row that no plan within the box can meet (proved row by row, beyond the tolerance),
   /// yet the step's status is neither infeasible nor max_iterations (docs/solver.md §9b, step 4:
   /// then the plan of least violation, status infeasible). Not part of `ok`: a finding the
@@ -396,6 +397,8 @@ CaseOutcome CheckSignals(const Problem& problem, const CaseSignals<Problem>& sig
   }
   typename Problem::InputVector thrust;
   const bool warm_started = workspace.has_solution;
+  // f is the step's output (formed each call): cleared, so that a rejected f below is this case's.
+  workspace.linear.setZero();
   const runtime::StepInfo info = runtime::MpcStep(p, x, reference, preview, workspace, thrust);
   CaseOutcome outcome;
   outcome.path = info.path;
@@ -417,7 +420,13 @@ CaseOutcome CheckSignals(const Problem& problem, const CaseSignals<Problem>& sig
       }
     }
   }
-  if (invalid != expect_invalid || invalid != (info.path == runtime::StepPath::kInvalidInput)) {
+  // Signals within kSignalLimit may still form an f beyond the box solver's input limit when the
+  // linear-term maps are large (a long, move-blocked horizon: ‖F‖ above 10⁴): the contract's "or
+  // the solver rejects the data". Accepted only when this case's f is indeed beyond that limit.
+  const double input_limit = static_cast<double>(runtime::BoxQpSettings<typename Problem::Scalar>{}.input_limit);
+  const bool solver_rejects = invalid && !expect_invalid && !(workspace.linear.cwiseAbs().maxCoeff() <= input_limit);
+  outcome.solver_rejected = solver_rejects;
+  if ((invalid != expect_invalid && !solver_rejects) || invalid != (info.path == runtime::StepPath::kInvalidInput)) {
     std::fprintf(stderr, "fuzz: status %s, path %s, but the inputs are %s\n", runtime::ToString(info.status),
                  runtime::ToString(info.path), expect_invalid ? "invalid" : "valid");
     ok = false;

@@ -249,12 +249,13 @@ void Campaign(const char* name, std::uint32_t seed, long cases, const PathShares
   long failures = 0;
   std::array<long, 4> paths{};  // by StepPath
   std::array<long, 4> statuses{};  // by SolveStatus
-  long normal_cases = 0, starved_cases = 0, starved_capped = 0;
+  long normal_cases = 0, starved_cases = 0, starved_capped = 0, solver_rejected = 0;
   for (long k = 0; k < cases; ++k) {
     const auto& bytes = generator.Next(entries);
     const bool starve = k % 4 == 3;
     const CaseOutcome outcome = CheckStep(starve ? starved : Controller::problem(), bytes.data(), bytes.size(), *workspace);
     if (!outcome.ok && ++failures <= 5) FAIL_CHECK(std::string(name) << ": contract broken at case " << k);
+    solver_rejected += outcome.solver_rejected ? 1 : 0;
     if (starve) {
       ++starved_cases;
       starved_capped += outcome.status == runtime::SolveStatus::kMaxIterations ? 1 : 0;
@@ -272,11 +273,13 @@ void Campaign(const char* name, std::uint32_t seed, long cases, const PathShares
   const double invalid = share(paths[static_cast<std::size_t>(runtime::StepPath::kInvalidInput)], normal_cases);
   const double capped = share(starved_capped, starved_cases);
   std::printf("fuzz %-28s %7ld cases: paths unconstrained %.3f, minimiser %.3f, linear term %.3f, invalid %.3f; "
-              "status converged %.3f, max_iterations %.4f, solved_inaccurate %.4f; starved caps: max_iterations %.3f\n",
+              "status converged %.3f, max_iterations %.4f, solved_inaccurate %.4f; starved caps: max_iterations %.3f; "
+              "f beyond the solver's limit %ld\n",
               name, cases, unconstrained, minimiser, linear_term, invalid,
               share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kConverged)], normal_cases),
               share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kMaxIterations)], normal_cases),
-              share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kSolvedInaccurate)], normal_cases), capped);
+              share(statuses[static_cast<std::size_t>(runtime::SolveStatus::kSolvedInaccurate)], normal_cases), capped,
+              solver_rejected);
   CHECK(failures == 0);
   CHECK(unconstrained >= minimum.unconstrained);
   CHECK(minimiser >= minimum.minimiser);
@@ -292,6 +295,11 @@ void Campaign(const char* name, std::uint32_t seed, long cases, const PathShares
 // 0.229, 0.466.
 inline constexpr PathShares kDouble{0.04, 0.04, 0.025, 0.1, 0.2};
 inline constexpr PathShares kFloat{0.15, 0.0, 0.2, 0.1, 0.2};
+// The 4 s move-blocked BlueROV2 horizon (bluerov2_heavy_long, cond(H) 1.8e8): the minimiser's
+// a-priori error term never falls below the tolerance nor the linear term's, so it takes the
+// linear-term path instead (measured 2026-12-25: unconstrained 0.303, minimiser 0, linear term
+// 0.456, invalid 0.240, capped when starved 0.444).
+inline constexpr PathShares kLongBlocked{0.15, 0.0, 0.2, 0.1, 0.2};
 
 // ---- Constrained controllers ----
 

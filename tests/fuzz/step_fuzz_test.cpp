@@ -38,6 +38,10 @@ TEST_CASE("fuzz: bluerov2_heavy_offset_free keeps its contract on 70000 seeded c
   Campaign<Bluerov2HeavyOffsetFree>("bluerov2_heavy_offset_free", 9u, Scaled(70000), kDouble);
 }
 
+TEST_CASE("fuzz: bluerov2_heavy_long (80 steps in 10 move blocks) keeps its contract on 20000 seeded cases, every step path reached (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+  Campaign<Bluerov2HeavyLong>("bluerov2_heavy_long", 80u, Scaled(20000), kLongBlocked);
+}
+
 // ---- Constrained controllers: 10⁵ cases per run (the 10⁶-case run: step_fuzz_long_test.cpp) ----
 
 TEST_CASE("fuzz: koch2017_pitch_envelope keeps the constrained contract on 30000 seeded cases (x HOLDFAST_FUZZ_CASES_PERCENT %)") {

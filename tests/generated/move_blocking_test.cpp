@@ -5,10 +5,13 @@
 // tests/generator/condense_test.cpp (H_V = Eᵀ H E).
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <memory>
 #include <random>
 
 #include "bluerov2_heavy_long/bluerov2_heavy_long.hpp"
+#include "holdfast/gen/generate.hpp"
+#include "holdfast/gen/spec.hpp"
 #include "support/step_reference.hpp"
 
 namespace holdfast {
@@ -91,6 +94,44 @@ TEST_CASE("Move blocking (bluerov2_heavy_long): the warm start shifts the last p
     CAPTURE(b);
     CHECK(workspace->warm_start.segment<ctl::kNumInputs>(b * ctl::kNumInputs) ==
           last.segment<ctl::kNumInputs>(expected_source[b] * ctl::kNumInputs));
+  }
+}
+
+TEST_CASE("Move blocking (bluerov2_heavy_long): the generator's linear-term signal limit is where the solver starts to reject f") {
+  // The maps of the 4 s horizon are large (row sums up to 6.5e5): signals within the step's
+  // kSignalLimit can form an f beyond the box solver's input limit. Generate() reports the level
+  // (holdfast-generate prints it); here the signs of the worst row's map entries, at 0.99 and
+  // 1.01 of that level, on state, reference and preview alike.
+  const gen::GeneratedController g = gen::Generate(gen::ParseSpecFile(HOLDFAST_SOURCE_DIR "/specs/bluerov2_heavy_long.toml"));
+  const double level = g.linear_term_signal_limit;
+  CHECK(level > 1e4);
+  CHECK(level < runtime::kSignalLimit);
+  const auto& p = ctl::problem();
+  constexpr int Nx = ctl::kNumStates, Nw = ctl::kNumPreviewed * ctl::kHorizon, Nz = ctl::kNumDecisionVariables;
+  int worst = 0;
+  double worst_sum = 0.0;
+  for (int i = 0; i < Nz; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < Nx; ++j) sum += std::abs(p.state_map[i * Nx + j]) + std::abs(p.reference_map[i * Nx + j]);
+    for (int j = 0; j < Nw; ++j) sum += std::abs(p.preview_map[i * Nw + j]);
+    if (sum > worst_sum) worst_sum = sum, worst = i;
+  }
+  const auto sign = [](double v) { return v < 0.0 ? -1.0 : 1.0; };
+  for (const double scale : {0.99, 1.01}) {
+    ctl::StateVector x, reference;
+    ctl::PreviewMatrix preview;
+    for (int j = 0; j < Nx; ++j) {
+      x(j) = p.operating_state[j] + scale * level * sign(p.state_map[worst * Nx + j]);
+      reference(j) = p.operating_state[j] + scale * level * sign(p.reference_map[worst * Nx + j]);
+    }
+    for (int j = 0; j < Nw; ++j) preview.data()[j] = scale * level * sign(p.preview_map[worst * Nw + j]);
+    auto w = std::make_unique<ctl::Workspace>();
+    ctl::Reset(*w);
+    ctl::InputVector thrust;
+    const runtime::StepInfo info = ctl::Step(x, reference, preview, *w, thrust);
+    CAPTURE(scale);
+    CHECK((info.status == SolveStatus::kInvalidInput) == (scale > 1.0));
+    for (int i = 0; i < ctl::kNumInputs; ++i) CHECK(std::isfinite(thrust(i)));
   }
 }
 

@@ -41,6 +41,14 @@ struct GeneratedController {
   /// Worst step at the caps, in Nz × Nz mat-vecs: 2 per active-set iteration (a column of H⁻¹
   /// and the factor update), 1 per gradient iteration, plus the step's fixed work.
   double worst_case_matvecs = 0.0;
+  /// The largest |state|, |reference| and |preview| entry (deviations from the operating point)
+  /// for which every entry of the linear term f stays within the box solver's input limit
+  /// (BoxQpSettings::input_limit): (limit − max|c|) / max_i Σ_j |[Fx Fr Fw]_ij|. Below the step's
+  /// signal limit (runtime::kSignalLimit), a step on larger but valid signals may form an f the
+  /// solver rejects: kInvalidInput with the safe thrust (the contract's "the solver rejects the
+  /// data"). Long move-blocked horizons have large maps (bluerov2_heavy_long: 1.5e4).
+  double linear_term_signal_limit = 0.0;
+  double step_signal_limit = 0.0;  ///< runtime::kSignalLimit: larger signals are invalid input
 };
 
 /// The iteration caps Generate() derives when the spec leaves them out (docs/spec.md, [solver]):
