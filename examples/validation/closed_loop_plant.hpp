@@ -310,6 +310,22 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
                                             "({} s). Fix: round estimator_warmup",
                                             s.path, s.estimator_warmup, c.name, c.sample_time));
   }
+  if (s.estimator_warmup > 0.0) {
+    // The vehicle is held during the warm-up: a start that moves (a velocity) or that the initial
+    // thrust does not balance (w(0) with the trim thrust) would feed the filters readings of a
+    // held vehicle that their model predicts to move.
+    if (s.initial_state.head<6>().cwiseAbs().maxCoeff() > 0.0) {
+      throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: estimator_warmup = {} s holds the vehicle, but its initial "
+                                              "state has a velocity. Fix: start at rest or set estimator_warmup = 0",
+                                              s.path, s.estimator_warmup));
+    }
+    if (!s.balance_initial_thrust && s.Disturbance(0.0).cwiseAbs().maxCoeff() > 0.0) {
+      throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: estimator_warmup = {} s holds the vehicle under the trim "
+                                              "thrust, but w(0) is not zero. Fix: initial_thrust = \"balance\" or set "
+                                              "estimator_warmup = 0",
+                                              s.path, s.estimator_warmup));
+    }
+  }
   std::unique_ptr<LoopController<Nu>> controller;
   if (spec.controller.name == "open_loop") {
     controller = std::make_unique<HeldThrust<Nu>>(initial);

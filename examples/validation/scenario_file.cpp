@@ -281,7 +281,7 @@ Scenario ParseScenarioText(const std::string& text, const std::string& path) {
   if (std::abs(s.pre_roll / 0.2 - std::round(s.pre_roll / 0.2)) > 1e-9) {
     r.Fail("pre_roll", fmt::format("{} s is not a multiple of 0.2 s", s.pre_roll), "use a whole number of 0.2 s, e.g. 20.0");
   }
-  s.estimator_warmup = r.Number(root, "", "estimator_warmup", 0.0, 0.0, 1e4,
+  s.estimator_warmup = r.Number(root, "", "estimator_warmup", 0.0, 0.0, 600.0,
                                 "give the estimator's run-in before the controller engages in seconds (a multiple of 0.2 s)");
   if (std::abs(s.estimator_warmup / 0.2 - std::round(s.estimator_warmup / 0.2)) > 1e-9) {
     r.Fail("estimator_warmup", fmt::format("{} s is not a multiple of 0.2 s", s.estimator_warmup), "use a whole number of 0.2 s, e.g. 5.0");

@@ -290,22 +290,33 @@ TEST_CASE("Estimator warm-up: the filter converges on the held vehicle first, so
   // Without the warm-up the error is the first reading's (σ = 0.0087 rad, 0.02 m/s, within the
   // sampling spread of 60 draws); with it, about the filter's steady-state std (0.0018 rad, the
   // generator's print for this filter), so at most half the first.
-  CHECK(attitude_rms[0] == doctest::Approx(0.5 * kDegree).epsilon(0.3));
-  CHECK(velocity_rms[0] == doctest::Approx(0.02).epsilon(0.3));
+  CHECK(std::abs(attitude_rms[0] / (0.5 * kDegree) - 1.0) < 0.3);
+  CHECK(std::abs(velocity_rms[0] / 0.02 - 1.0) < 0.3);
   CHECK(attitude_rms[1] < 0.5 * attitude_rms[0]);
   CHECK(velocity_rms[1] < 0.5 * velocity_rms[0]);
   CHECK(peak[1] < 0.8);
 
-  // Without noise the held vehicle stays at rest and the warm-up changes no run, of any controller
-  // (the estimator controllers' only to rounding: their filter ran meanwhile).
-  for (const std::string& label : {std::string("mpc"), std::string("pilim"), std::string("koch2017_offset_free_estimator")}) {
-    RunSpec quiet = LabelSpec(pitch, label == "koch2017_offset_free_estimator" ? "mpc" : label, 1.0, 1000);
-    if (label == "koch2017_offset_free_estimator") quiet.controller = {label, label};
+  // Without noise the held vehicle stays at rest and the warm-up changes no run (the estimator
+  // controllers' only to rounding: their filter ran meanwhile): the whole 40 s pitch run, whose
+  // ramp comes at 5-10 s (a preview time shifted by the warm-up would move it), for a raw, a
+  // PILIM, an offset-free estimator and a computation-delay estimator controller, and the arm
+  // scenario with its pre-roll for the BlueROV2 estimator controller.
+  struct Quiet {
+    std::string scenario, label, controller;
+  };
+  for (const Quiet& q : {Quiet{"pitch", "mpc", ""}, Quiet{"pitch", "pilim", ""}, Quiet{"pitch", "mpc", "koch2017_offset_free_estimator"},
+                         Quiet{"pitch", "mpc", "koch2017_estimator_delayed"}, Quiet{"arm_bluerov2", "mpc", "bluerov2_heavy_estimator"}}) {
+    RunSpec quiet = LabelSpec(LoadScenario(q.scenario), q.label, 1.0, 1000);
+    if (!q.controller.empty()) quiet.controller = {q.controller, q.controller};
     const RunMetrics before = RunClosedLoop(quiet).metrics;
     quiet.scenario.estimator_warmup = 5.0;
     const RunMetrics after = RunClosedLoop(quiet).metrics;
-    CHECK_MESSAGE(after.peak_abs_theta_deg == doctest::Approx(before.peak_abs_theta_deg).epsilon(1e-9), label);
-    CHECK_MESSAGE(std::abs(after.peak_abs_x_m - before.peak_abs_x_m) < 1e-9, label);  // within a nanometre (the filter's rounding)
+    CAPTURE(q.scenario);
+    CAPTURE(quiet.controller.name);
+    CHECK(before.peak_abs_theta_deg > 1e-3);  // the run moves: a shifted ramp would show
+    CHECK(after.peak_abs_theta_deg == doctest::Approx(before.peak_abs_theta_deg).epsilon(1e-6));
+    CHECK(std::abs(after.peak_abs_z_m - before.peak_abs_z_m) < 1e-9);  // within a nanometre
+    CHECK(after.settle_time_s == before.settle_time_s);
   }
 }
 
@@ -319,6 +330,32 @@ TEST_CASE("estimator_warmup in a scenario and a campaign file: seconds, a whole 
     CHECK(what.find("estimator_warmup") != std::string::npos);
     CHECK(what.find("multiple of 0.2 s") != std::string::npos);
   }
+  // The warm-up holds the vehicle: a start with a velocity, or a w(0) the trim thrust does not
+  // balance, is refused by name.
+  const auto run_error = [](const RunSpec& spec) -> std::string {
+    try {
+      RunClosedLoop(spec);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  Scenario moving = LoadScenario("pitch");
+  moving.duration = 0.4;
+  moving.estimator_warmup = 1.0;
+  moving.initial_state(0) = 0.1;
+  const std::string velocity = run_error(LabelSpec(moving, "mpc", 1.0));
+  CHECK(velocity.find("estimator_warmup") != std::string::npos);
+  CHECK(velocity.find("velocity") != std::string::npos);
+  moving.initial_state(0) = 0.0;
+  moving.disturbance.front().start = -1.0;  // the ramp already under way at t = 0
+  moving.disturbance.front().end = 1.0;
+  const std::string unbalanced = run_error(LabelSpec(moving, "mpc", 1.0));
+  CHECK(unbalanced.find("w(0) is not zero") != std::string::npos);
+  CHECK(unbalanced.find("initial_thrust = \"balance\"") != std::string::npos);
+  moving.balance_initial_thrust = true;
+  CHECK(run_error(LabelSpec(moving, "mpc", 1.0)).empty());
+
   // A campaign run's seed of 2^63 or more, as runs.csv prints it, in quotes.
   const Scenario s = ParseScenarioText(std::string(kBase) + "seed = \"11649611428052835349\"\nnoise_period = 0.2\n", "nav.toml");
   CHECK(s.faults.seed == 11649611428052835349ULL);

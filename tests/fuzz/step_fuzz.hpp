@@ -36,6 +36,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 
 #include "holdfast/runtime/mpc_step.hpp"
 
@@ -373,6 +374,32 @@ CaseOutcome CheckStep(const Problem& problem, const std::uint8_t* data, std::siz
   return CheckSignals(p, read, workspace);
 }
 
+/// The largest signal deviation (state, reference from x_p; preview) for which every entry of f =
+/// Fx δx + Fr δr + Fw w + c stays within the box solver's input limit: (limit − max|c|) / the
+/// largest row sum of |[Fx Fr Fw]| (the generator's GeneratedController::linear_term_signal_limit,
+/// recomputed here from the emitted maps). Cached per map.
+template <typename Problem>
+double LinearTermSignalLevel(const Problem& p) {
+  static std::map<const void*, double> cache;
+  const auto found = cache.find(p.state_map);
+  if (found != cache.end()) return found->second;
+  constexpr int Nx = Problem::kNumStates, Nw = Problem::kNumPreviewed * Problem::kHorizon, Nz = Problem::kNumDecisionVariables;
+  double largest = 0.0, constant = 0.0;
+  for (int i = 0; i < Nz; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < Nx; ++j) {
+      sum += std::fabs(static_cast<double>(p.state_map[i * Nx + j])) + std::fabs(static_cast<double>(p.reference_map[i * Nx + j]));
+    }
+    for (int j = 0; j < Nw; ++j) sum += std::fabs(static_cast<double>(p.preview_map[i * Nw + j]));
+    largest = std::max(largest, sum);
+    constant = std::max(constant, std::fabs(static_cast<double>(p.constant_term[i])));
+  }
+  const double limit = static_cast<double>(runtime::BoxQpSettings<typename Problem::Scalar>{}.input_limit);
+  const double level = largest > 0.0 ? (limit - constant) / largest : std::numeric_limits<double>::infinity();
+  cache.emplace(p.state_map, level);
+  return level;
+}
+
 /// One step on given signals and workspace, with every check of CheckStep.
 template <typename Problem>
 CaseOutcome CheckSignals(const Problem& problem, const CaseSignals<Problem>& signals, typename Problem::Workspace& workspace) {
@@ -423,8 +450,17 @@ CaseOutcome CheckSignals(const Problem& problem, const CaseSignals<Problem>& sig
   // Signals within kSignalLimit may still form an f beyond the box solver's input limit when the
   // linear-term maps are large (a long, move-blocked horizon: ‖F‖ above 10⁴): the contract's "or
   // the solver rejects the data". Accepted only when this case's f is indeed beyond that limit.
+  // Both: this case's f is beyond the limit, and some signal is beyond the level below which the
+  // maps cannot form such an f (so a runtime bug that inflates f on moderate signals still fails).
   const double input_limit = static_cast<double>(runtime::BoxQpSettings<typename Problem::Scalar>{}.input_limit);
-  const bool solver_rejects = invalid && !expect_invalid && !(workspace.linear.cwiseAbs().maxCoeff() <= input_limit);
+  double largest_signal = 0.0;
+  for (int i = 0; i < Problem::kNumStates; ++i) {
+    const double x_p = static_cast<double>(p.operating_state[i]);
+    largest_signal = std::max({largest_signal, std::fabs(static_cast<double>(x(i)) - x_p), std::fabs(static_cast<double>(reference(i)) - x_p)});
+  }
+  for (Eigen::Index i = 0; i < preview.size(); ++i) largest_signal = std::max(largest_signal, std::fabs(static_cast<double>(preview.data()[i])));
+  const bool solver_rejects = invalid && !expect_invalid && !(workspace.linear.cwiseAbs().maxCoeff() <= input_limit) &&
+                              largest_signal > LinearTermSignalLevel(p);
   outcome.solver_rejected = solver_rejects;
   if ((invalid != expect_invalid && !solver_rejects) || invalid != (info.path == runtime::StepPath::kInvalidInput)) {
     std::fprintf(stderr, "fuzz: status %s, path %s, but the inputs are %s\n", runtime::ToString(info.status),

@@ -38,7 +38,7 @@ TEST_CASE("fuzz: bluerov2_heavy_offset_free keeps its contract on 70000 seeded c
   Campaign<Bluerov2HeavyOffsetFree>("bluerov2_heavy_offset_free", 9u, Scaled(70000), kDouble);
 }
 
-TEST_CASE("fuzz: bluerov2_heavy_long (80 steps in 10 move blocks) keeps its contract on 20000 seeded cases, every step path reached (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
+TEST_CASE("fuzz: bluerov2_heavy_long (80 steps in 10 move blocks) keeps its contract on 20000 seeded cases, each of its paths reached, no minimiser path (x HOLDFAST_FUZZ_CASES_PERCENT %)") {
   Campaign<Bluerov2HeavyLong>("bluerov2_heavy_long", 80u, Scaled(20000), kLongBlocked);
 }
 

@@ -46,7 +46,7 @@ struct GeneratedController {
   /// (BoxQpSettings::input_limit): (limit − max|c|) / max_i Σ_j |[Fx Fr Fw]_ij|. Below the step's
   /// signal limit (runtime::kSignalLimit), a step on larger but valid signals may form an f the
   /// solver rejects: kInvalidInput with the safe thrust (the contract's "the solver rejects the
-  /// data"). Long move-blocked horizons have large maps (bluerov2_heavy_long: 1.5e4).
+  /// data"). Long move-blocked horizons have large maps (bluerov2_heavy_long: 1.55e4).
   double linear_term_signal_limit = 0.0;
   double step_signal_limit = 0.0;  ///< runtime::kSignalLimit: larger signals are invalid input
 };
