@@ -10,7 +10,9 @@ endif()
 if(TARGET holdfast-validate)
   add_test(NAME your_vehicle_walkthrough
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(your_vehicle_walkthrough PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 900)
+  # One ctest slot: alone it keeps about one core busy (measured 2026-12-25: 193 s wall, 199 s
+  # CPU), so the other tests of the stage run beside it.
+  set_tests_properties(your_vehicle_walkthrough PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 1 TIMEOUT 900)
 endif()
 
 # The campaign on a real scheduler: a single-node Slurm brought up in a temporary folder, a
