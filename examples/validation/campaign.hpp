@@ -37,7 +37,6 @@ struct Campaign {
   int runs = 1;        ///< seeded runs per case, scenario and controller
   double duration = 40.0;
   double certainty = 1.0;  ///< MPC preview certainty c
-  double estimator_warmup = 0.0;  ///< every scenario's Scenario::estimator_warmup [s]
   std::vector<std::string> scenarios;    ///< as given: scenario names (scenarios/<name>.toml) or files
   std::vector<Scenario> scenario_data;   ///< the scenarios read, with the campaign's duration
   std::vector<std::string> controllers;  ///< labels (or names) of each scenario's controllers, e.g. mpc, pilim

@@ -1,6 +1,5 @@
 // Reading a campaign file (docs/reliability.md §3): strict TOML, every error names the file, the
 // field, the bad value and the fix.
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,12 +28,9 @@ Campaign ParseCampaignText(const std::string& text, const std::string& path, con
   c.duration = r.Number(*top, "[campaign]", "duration", 40.0, 10.5, 3600.0,
                         "give the simulated time in seconds, longer than the disturbance ramp (10 s)");
   c.certainty = r.Number(*top, "[campaign]", "certainty", 1.0, 0.0, 1.0, "give the MPC preview certainty c as a fraction in [0, 1]");
-  c.estimator_warmup = r.Number(*top, "[campaign]", "estimator_warmup", 0.0, 0.0, 600.0,
-                                "give the estimator's run-in before the controllers engage in seconds (a multiple of 0.2 s)");
-  if (std::abs(c.estimator_warmup / 0.2 - std::round(c.estimator_warmup / 0.2)) > 1e-9) {
-    r.Fail("[campaign].estimator_warmup", fmt::format("{} s is not a multiple of 0.2 s", c.estimator_warmup),
-           "use a whole number of 0.2 s, e.g. 5.0");
-  }
+  const double estimator_warmup = r.SampleMultiple(
+      *top, "[campaign]", "estimator_warmup", 600.0,
+      "give the estimator's run-in before the controllers engage in seconds (a multiple of 0.2 s)", "5.0");
   const char* scenarios_fix = "give scenario names (files in scenarios/, e.g. \"pitch\") or scenario files";
   if (top->get("scenarios") == nullptr) r.Fail("[campaign].scenarios", "missing field", scenarios_fix);
   c.scenarios = r.Strings(*top->get("scenarios"), "[campaign].scenarios", scenarios_fix);
@@ -48,7 +44,7 @@ Campaign ParseCampaignText(const std::string& text, const std::string& path, con
       r.Fail("[campaign].scenarios", fmt::format("scenario \"{}\": {}", name, e.what()), scenarios_fix);
     }
     c.scenario_data.back().duration = c.duration;  // the campaign's duration for every scenario
-    if (top->get("estimator_warmup") != nullptr) c.scenario_data.back().estimator_warmup = c.estimator_warmup;
+    if (top->get("estimator_warmup") != nullptr) c.scenario_data.back().estimator_warmup = estimator_warmup;
   }
   const char* controllers_fix =
       "give the labels or names of controllers every scenario lists (e.g. mpc, mpc_offset_free, pilim), or of controllers "

@@ -298,18 +298,17 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
                                             "{} s. Fix: set plant_step in the scenario to a divisor of {} s",
                                             s.path, c.sample_time, c.name, s.plant_step, c.sample_time));
   }
-  const double pre_roll_samples = s.pre_roll / c.sample_time;
-  if (std::abs(pre_roll_samples - std::round(pre_roll_samples)) > 1e-9) {
-    throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: pre_roll = {} s is not a whole number of {}'s samples ({} s). "
-                                            "Fix: round pre_roll",
-                                            s.path, s.pre_roll, c.name, c.sample_time));
-  }
-  const double warmup_samples = s.estimator_warmup / c.sample_time;
-  if (std::abs(warmup_samples - std::round(warmup_samples)) > 1e-9) {
-    throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: estimator_warmup = {} s is not a whole number of {}'s samples "
-                                            "({} s). Fix: round estimator_warmup",
-                                            s.path, s.estimator_warmup, c.name, c.sample_time));
-  }
+  // A run-in before t = 0 is a whole number of this controller's samples.
+  const auto whole_samples = [&](const char* key, double seconds) {
+    const double samples = seconds / c.sample_time;
+    if (std::abs(samples - std::round(samples)) > 1e-9) {
+      throw std::invalid_argument(fmt::format("RunClosedLoop(): {}: {} = {} s is not a whole number of {}'s samples ({} s). Fix: round {}",
+                                              s.path, key, seconds, c.name, c.sample_time, key));
+    }
+    return std::lround(samples);
+  };
+  const long pre_roll_samples = whole_samples("pre_roll", s.pre_roll);
+  const long warmup_samples = whole_samples("estimator_warmup", s.estimator_warmup);
   if (s.estimator_warmup > 0.0) {
     // The vehicle is held during the warm-up: a start that moves (a velocity) or that the initial
     // thrust does not balance (w(0) with the trim thrust) would feed the filters readings of a
@@ -344,7 +343,7 @@ RunResult RunOnModel(const RunSpec& spec, const Model& model, const VehicleContr
     }
     controller = std::make_unique<Pilim<Nu>>(T, gains, initial, s.plant_step, s.rate_limit * s.plant_step / 0.2);
   } else {
-    controller = c.make(spec, initial, std::lround(pre_roll_samples) + std::lround(warmup_samples));
+    controller = c.make(spec, initial, pre_roll_samples + warmup_samples);
   }
   RunResult result;
   result.spec = spec;

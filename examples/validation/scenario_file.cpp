@@ -277,15 +277,10 @@ Scenario ParseScenarioText(const std::string& text, const std::string& path) {
   if (std::abs(steps - std::round(steps)) > 1e-6 * steps) {
     r.Fail("duration", fmt::format("{} s is not a whole number of plant steps of {} s", s.duration, s.plant_step), "round the duration");
   }
-  s.pre_roll = r.Number(root, "", "pre_roll", 0.0, 0.0, 1e4, "give the unrecorded run-in in seconds (a multiple of 0.2 s)");
-  if (std::abs(s.pre_roll / 0.2 - std::round(s.pre_roll / 0.2)) > 1e-9) {
-    r.Fail("pre_roll", fmt::format("{} s is not a multiple of 0.2 s", s.pre_roll), "use a whole number of 0.2 s, e.g. 20.0");
-  }
-  s.estimator_warmup = r.Number(root, "", "estimator_warmup", 0.0, 0.0, 600.0,
-                                "give the estimator's run-in before the controller engages in seconds (a multiple of 0.2 s)");
-  if (std::abs(s.estimator_warmup / 0.2 - std::round(s.estimator_warmup / 0.2)) > 1e-9) {
-    r.Fail("estimator_warmup", fmt::format("{} s is not a multiple of 0.2 s", s.estimator_warmup), "use a whole number of 0.2 s, e.g. 5.0");
-  }
+  s.pre_roll = r.SampleMultiple(root, "", "pre_roll", 1e4, "give the unrecorded run-in in seconds (a multiple of 0.2 s)", "20.0");
+  s.estimator_warmup = r.SampleMultiple(root, "", "estimator_warmup", 600.0,
+                                        "give the estimator's run-in before the controller engages in seconds (a multiple of 0.2 s)",
+                                        "5.0");
   const std::string initial_thrust = r.OptionalString(root, "", "initial_thrust", "trim", "use \"trim\" or \"balance\"");
   if (initial_thrust != "trim" && initial_thrust != "balance") {
     r.Fail("initial_thrust", fmt::format("unknown value \"{}\"", initial_thrust),

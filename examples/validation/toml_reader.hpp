@@ -63,6 +63,18 @@ class Reader {
     return value;
   }
 
+  /// A duration in seconds in [0, hi] that is a whole number of 0.2 s (the thesis's sample time,
+  /// which every generated controller's divides); `example` completes the fix, e.g. "5.0".
+  double SampleMultiple(const toml::table& table, const std::string& where, const char* key, double hi, const char* fix,
+                    const char* example) const {
+    const double value = Number(table, where, key, 0.0, 0.0, hi, fix);
+    if (std::abs(value / 0.2 - std::round(value / 0.2)) > 1e-9) {
+      Fail(where.empty() ? std::string(key) : fmt::format("{}.{}", where, key), fmt::format("{} s is not a multiple of 0.2 s", value),
+           fmt::format("use a whole number of 0.2 s, e.g. {}", example));
+    }
+    return value;
+  }
+
   /// A 64-bit seed: a non-negative integer, or a string of decimal digits for the seeds TOML's
   /// signed integers cannot hold (2⁶³ and above; a campaign's runs.csv prints such seeds).
   std::uint64_t Seed(const toml::table& table, const std::string& where, const char* key, std::uint64_t fallback) const {
